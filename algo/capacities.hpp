@@ -1,0 +1,33 @@
+// The one place where the module's fixed capacities live.
+//
+// Every container and pool in algo/, hal/ and firmware/ is sized from these
+// names; units are in the names. Changing a capacity changes the memory map
+// printed at start-up (firmware/memory_map) and nothing else.
+#pragma once
+#include <cstddef>
+
+namespace loom::cap {
+
+// Frames.
+inline constexpr int kMaxImageWidth_px = 1280;
+inline constexpr int kMaxImageHeight_px = 960;
+inline constexpr std::size_t kMaxImageBytes = std::size_t(kMaxImageWidth_px) * kMaxImageHeight_px;
+
+// Size-expansion detector (seed 000, Algorithm 1).
+inline constexpr int kMaxKeypointsPerFrame = 768;     // strongest kept, by response
+inline constexpr int kMaxDescriptorBytes = 128 * 4;   // SIFT: 128 floats; binary ones are shorter
+inline constexpr int kFeatureHistoryFrames = 12;      // ring of described frames; bounds the interval
+inline constexpr int kMaxMatches = kMaxKeypointsPerFrame;
+inline constexpr int kDetectionHistoryFrames = 8;     // hysteresis window
+
+// Firmware.
+inline constexpr int kMaxTasks = 16;
+inline constexpr int kFramePoolSlots = 3;             // capture, processing, spare
+inline constexpr int kMatPoolBlocks = 8;              // OpenCV matrices from the sealed pool
+inline constexpr std::size_t kMatPoolBlockBytes = std::size_t(kMaxKeypointsPerFrame) * kMaxDescriptorBytes;
+
+// Logging / telemetry.
+inline constexpr int kMaxLogLineChars = 256;
+inline constexpr int kMaxCommandLogEntries = 4096;    // recording autopilot (simulation port)
+
+}  // namespace loom::cap

@@ -1,0 +1,5 @@
+# Start-up, memory pools, the task table and the cooperative loop.
+file(GLOB LOOM_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(loom_firmware STATIC ${LOOM_FIRMWARE_SOURCES})
+target_link_libraries(loom_firmware PUBLIC loom_hal loom_algo)
+loom_project_warnings(loom_firmware)

@@ -1,0 +1,11 @@
+# Interfaces (camera, autopilot, clock) and one library per port.
+add_library(loom_hal STATIC hal_strings.cpp)
+target_include_directories(loom_hal PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(loom_hal PUBLIC loom_algo)
+loom_project_warnings(loom_hal)
+
+# Simulation port: recorded frames, a recording autopilot, the host clock.
+file(GLOB LOOM_HAL_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+add_library(loom_hal_sim STATIC ${LOOM_HAL_SIM_SOURCES})
+target_link_libraries(loom_hal_sim PUBLIC loom_hal)
+loom_project_warnings(loom_hal_sim)

@@ -1,0 +1,56 @@
+// HAL: the link to the flight controller (PX4 offboard, ArduPilot guided).
+// Vehicle state in; setpoints and commands out. Frames are local NED
+// (x north, y east, z down), metres, radians, seconds.
+#pragma once
+#include <cstdint>
+
+namespace loom::hal {
+
+struct VehicleState {
+  std::int64_t timestamp_us = 0;
+  float position_ned_m[3] = {0, 0, 0};
+  float velocity_ned_mps[3] = {0, 0, 0};
+  float roll_rad = 0, pitch_rad = 0, yaw_rad = 0;
+  bool valid = false;  // false until the autopilot has sent a usable state
+};
+
+// What the AR.Drone-style inner loop of the paper takes (Algorithm 3, Nav()).
+struct AttitudeSetpoint {
+  float roll_rad = 0;
+  float pitch_rad = 0;
+  float yaw_rate_radps = 0;
+  float climb_rate_mps = 0;  // up positive
+};
+
+// What PX4 offboard and ArduPilot guided take.
+struct VelocitySetpoint {
+  float velocity_ned_mps[3] = {0, 0, 0};
+  float yaw_rate_radps = 0;
+};
+
+enum class VehicleCommand : std::uint8_t {
+  kContinueMission,  // no obstacle: follow the mission
+  kHover,            // hold position (Algorithm 3: Nav(0, 0, 0, 0))
+};
+
+enum class LinkStatus : std::uint8_t { kUp, kStale, kDown };
+
+const char* to_string(VehicleCommand command);
+const char* to_string(LinkStatus status);
+
+class Autopilot {
+ public:
+  Autopilot() = default;
+  Autopilot(const Autopilot&) = delete;
+  Autopilot& operator=(const Autopilot&) = delete;
+  virtual ~Autopilot() = default;
+
+  // Latest vehicle state; returns false (and leaves *out alone) when none is usable.
+  virtual bool read_state(VehicleState* out) = 0;
+  virtual bool send_attitude(std::int64_t t_us, const AttitudeSetpoint& setpoint) = 0;
+  virtual bool send_velocity(std::int64_t t_us, const VelocitySetpoint& setpoint) = 0;
+  virtual bool send_command(std::int64_t t_us, VehicleCommand command) = 0;
+  virtual LinkStatus link_status() const = 0;
+};
+
+}  // namespace loom::hal

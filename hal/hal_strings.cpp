@@ -1,0 +1,34 @@
+// Names of the HAL enums, for logs and reports.
+#include "hal/autopilot.hpp"
+#include "hal/camera.hpp"
+
+namespace loom::hal {
+
+const char* to_string(CameraStatus status) {
+  switch (status) {
+    case CameraStatus::kOk: return "ok";
+    case CameraStatus::kNotReady: return "not_ready";
+    case CameraStatus::kEndOfStream: return "end_of_stream";
+    case CameraStatus::kError: return "error";
+  }
+  return "?";
+}
+
+const char* to_string(VehicleCommand command) {
+  switch (command) {
+    case VehicleCommand::kContinueMission: return "continue";
+    case VehicleCommand::kHover: return "hover";
+  }
+  return "?";
+}
+
+const char* to_string(LinkStatus status) {
+  switch (status) {
+    case LinkStatus::kUp: return "up";
+    case LinkStatus::kStale: return "stale";
+    case LinkStatus::kDown: return "down";
+  }
+  return "?";
+}
+
+}  // namespace loom::hal

@@ -1,0 +1,11 @@
+# Host tools on top of firmware and the simulation port.
+file(GLOB LOOM_HOST_SIM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM LOOM_HOST_SIM_LIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/loom_sim_main.cpp)
+add_library(loom_host_sim STATIC ${LOOM_HOST_SIM_LIB_SOURCES})
+target_link_libraries(loom_host_sim PUBLIC loom_firmware loom_hal_sim)
+loom_project_warnings(loom_host_sim)
+
+add_executable(loom_sim loom_sim_main.cpp)
+target_link_libraries(loom_sim PRIVATE loom_host_sim)
+target_compile_definitions(loom_sim PRIVATE LOOM_DEFAULT_DATA_DIR="${LOOM_SHARED_DATA_DIR}")
+loom_project_warnings(loom_sim)

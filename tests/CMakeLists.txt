@@ -1,0 +1,18 @@
+# doctest binaries, one per area, each registered with ctest.
+# Data-dependent tests read ../shared/data and skip, saying so, when absent.
+function(loom_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE loom_host_sim doctest::doctest)
+  target_compile_definitions(${name} PRIVATE
+    LOOM_DATA_DIR="${LOOM_SHARED_DATA_DIR}" LOOM_TOOLS_DIR="${LOOM_SHARED_TOOLS_DIR}")
+  loom_project_warnings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+endfunction()
+
+file(GLOB LOOM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+loom_test(loom_unit_tests doctest_main.cpp ${LOOM_UNIT_TEST_SOURCES})
+file(GLOB LOOM_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
+loom_test(loom_integration_tests doctest_main.cpp ${LOOM_INTEGRATION_TEST_SOURCES})
+# Counts heap calls by replacing operator new and malloc: a binary of its own.
+loom_test(loom_memory_tests doctest_main.cpp memory/heap_counter.cpp memory/steady_state_test.cpp)
