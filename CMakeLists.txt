@@ -21,6 +21,9 @@ if(LOOM_BUILD_TESTS)
 endif()
 
 include(cmake/warnings.cmake)
+# The same arithmetic on x86-64 and aarch64: GCC fuses multiply-adds on
+# aarch64 by default, which changes keypoint counts between host and target.
+add_compile_options(-ffp-contract=off)
 if(LOOM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -19,9 +19,11 @@ inline constexpr int kMaxDescriptorBytes = 128 * 4;   // SIFT: 128 floats; binar
 inline constexpr int kFeatureHistoryFrames = 12;      // ring of described frames; bounds the interval
 inline constexpr int kMaxMatches = kMaxKeypointsPerFrame;
 inline constexpr int kDetectionHistoryFrames = 8;     // hysteresis window
+inline constexpr int kMaxPairwiseSamples = 4096;      // point pairs for the pairwise scale
 
 // Firmware.
 inline constexpr int kMaxTasks = 16;
+inline constexpr int kMaxMemoryRegions = 32;          // named regions carved at start-up (memory map rows)
 inline constexpr int kFramePoolSlots = 3;             // capture, processing, spare
 inline constexpr int kMatPoolBlocks = 8;              // OpenCV matrices from the sealed pool
 inline constexpr std::size_t kMatPoolBlockBytes = std::size_t(kMaxKeypointsPerFrame) * kMaxDescriptorBytes;
@@ -29,5 +31,13 @@ inline constexpr std::size_t kMatPoolBlockBytes = std::size_t(kMaxKeypointsPerFr
 // Logging / telemetry.
 inline constexpr int kMaxLogLineChars = 256;
 inline constexpr int kMaxCommandLogEntries = 4096;    // recording autopilot (simulation port)
+
+// Simulation port (hal/sim). A recording longer than this is refused at open
+// rather than truncated: 20000 frames is 11 minutes at 30 Hz, far beyond the
+// development sequences (at most 400 frames).
+inline constexpr int kMaxRecordingFrames = 20000;
+// Longest file path the simulation port builds without the heap (folder +
+// "/frame_N.pgm"); a longer recording folder is refused at open.
+inline constexpr int kMaxPathChars = 1024;
 
 }  // namespace loom::cap

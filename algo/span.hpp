@@ -1,6 +1,7 @@
 // A non-owning view of contiguous elements (C++17 has no std::span).
 #pragma once
 #include <cstddef>
+#include <type_traits>
 
 namespace loom {
 
@@ -9,6 +10,9 @@ class Span {
  public:
   constexpr Span() = default;
   constexpr Span(T* data, std::size_t size) : data_(data), size_(size) {}
+  // Span<T> converts to Span<const T>, like std::span.
+  template <typename U, typename = std::enable_if_t<std::is_same<const U, T>::value>>
+  constexpr Span(const Span<U>& other) : data_(other.data()), size_(other.size()) {}
   constexpr T* data() const { return data_; }
   constexpr std::size_t size() const { return size_; }
   constexpr bool empty() const { return size_ == 0; }

@@ -1,12 +1,82 @@
-// loom_sim: host tools over the firmware app and the simulation port.
+// loom_sim: the host tools over the firmware app and the simulation port.
+//   loom_sim                      the demo: render an approach, replay it, report
+//   loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures] [detector options]
+//   loom_sim approach --out DIR [--width --height --fps --speed --start --end --motion ...]
+//   loom_sim bench [--data DIR] [--frames N]
 #include <cstdio>
 #include <cstring>
+#include <string>
 
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::printf("usage: loom_sim replay|approach|bench ...\n");
+#include "host_sim/approach_command.hpp"
+#include "host_sim/bench.hpp"
+#include "host_sim/cli_args.hpp"
+#include "host_sim/detector_options.hpp"
+#include "host_sim/replay.hpp"
+
+#ifndef LOOM_DEFAULT_DATA_DIR
+#define LOOM_DEFAULT_DATA_DIR ""
+#endif
+
+namespace {
+
+void usage() {
+  std::printf(
+      "usage:\n"
+      "  loom_sim                          demo: render a synthetic approach, replay it, report the detection\n"
+      "  loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures]\n"
+      "  loom_sim approach --out DIR [--width PX --height PX --fps HZ --speed MPS --start M --end M\n"
+      "                    --motion approach|recede|static|lateral|yaw --texture NAME --noise SIGMA --seed N]\n"
+      "  loom_sim bench [--data DIR] [--frames N]\n"
+      "detector options (replay, demo): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
+      "  --interval-s S --ttc-threshold-s S --ratio R --area-threshold A --size-threshold S\n"
+      "data: --data DIR (default %s)\n",
+      LOOM_DEFAULT_DATA_DIR);
+}
+
+int run_replay_command(const loom::sim::CliArgs& args) {
+  loom::sim::ReplayOptions options;
+  options.recording_dir = args.get("--recording", "");
+  options.out_dir = args.get("--out", "");
+  if (options.recording_dir.empty() || options.out_dir.empty()) {
+    std::fprintf(stderr, "loom_sim replay: --recording DIR and --out OUT are required\n");
     return 2;
   }
-  std::fprintf(stderr, "loom_sim: unknown command '%s'\n", argv[1]);
+  options.frame_rate_hz = args.get_double("--fps", options.frame_rate_hz);
+  options.write_pictures = !args.has("--no-pictures");
+  std::string error;
+  if (!(options.frame_rate_hz > 0) ||
+      !loom::sim::detector_config_from_args(args, &options.detector, &error)) {
+    std::fprintf(stderr, "loom_sim replay: %s\n", error.empty() ? "--fps needs a positive number" : error.c_str());
+    return 2;
+  }
+  loom::sim::ReplaySummary summary;
+  if (!loom::sim::run_replay(options, &summary, &error)) {
+    std::fprintf(stderr, "loom_sim replay: %s\n", error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* command = argc >= 2 && std::strncmp(argv[1], "--", 2) != 0 ? argv[1] : "";
+  const int first = command[0] != '\0' ? 2 : 1;
+  const loom::sim::CliArgs args(argc, argv, first);
+  if (args.has("--help") || args.has("-h")) {
+    usage();
+    return 0;
+  }
+  if (std::strcmp(command, "") == 0) return loom::sim::run_demo(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "replay") == 0) return run_replay_command(args);
+  if (std::strcmp(command, "approach") == 0) return loom::sim::run_approach_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "bench") == 0) {
+    loom::sim::BenchOptions options;
+    options.data_dir = args.get("--data", LOOM_DEFAULT_DATA_DIR);
+    options.synthetic_frames = static_cast<int>(args.get_double("--frames", options.synthetic_frames));
+    return loom::sim::run_bench(options);
+  }
+  std::fprintf(stderr, "loom_sim: unknown command '%s'\n", command);
+  usage();
   return 2;
 }

@@ -8,6 +8,10 @@ function(loom_test name)
   loom_project_warnings(${name})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+  # Under qemu, wall-clock checks mean nothing: tests read this and skip them.
+  if(CMAKE_CROSSCOMPILING)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT LOOM_UNDER_EMULATION=1)
+  endif()
 endfunction()
 
 file(GLOB LOOM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)

@@ -79,7 +79,9 @@ bool parse_number(const char* header, long length, long* pos, long* value) {
 }
 
 PgmError parse_header(const char* header, long length, PgmInfo* info) {
-  if (length < 2 || header[0] != 'P' || header[1] != '5') return PgmError::kBadMagic;
+  // The magic is a token of its own: "P55 5 255" is not a 5x5 P5 file.
+  if (length < 3 || header[0] != 'P' || header[1] != '5' || !(is_space(header[2]) || header[2] == '#'))
+    return PgmError::kBadMagic;
   long pos = 2;
   long w = 0, h = 0, maxval = 0;
   if (!parse_number(header, length, &pos, &w) || !parse_number(header, length, &pos, &h) ||
@@ -127,6 +129,7 @@ PgmError read_pgm_info(const char* path, PgmInfo* info) {
 }
 
 PgmError read_pgm(const char* path, MutableGreyImage* destination) {
+  if (destination == nullptr || destination->data == nullptr) return PgmError::kTooLarge;  // no room at all
   Fd fd(::open(path, O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0) return PgmError::kOpenFailed;
   PgmInfo info;

@@ -1,0 +1,186 @@
+// Seed 000, Algorithm 1. See expansion_detector.hpp.
+#include "algo/expansion_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace loom {
+
+ExpansionConfig ExpansionConfig::paper() {
+  ExpansionConfig c;
+  c.match_ratio = 0.28f;
+  c.mutual_check = true;  // "MatchSymKeypoints"
+  c.match_gate_fraction = 0.0f;
+  c.interval_frames = 1;
+  c.interval_s = 0.0;
+  c.growth_margin = 0.0f;
+  c.ttc_threshold_s = 0.0;
+  c.expansion_consensus = false;
+  c.min_kept_points = 3;
+  c.min_hull_fraction = 0.0;
+  c.confirm_window_frames = 1;
+  c.confirm_min_frames = 1;
+  return c;
+}
+
+namespace {
+
+bool paper_mode(const ExpansionConfig& c) { return c.interval_frames == 1 && c.interval_s <= 0 && !c.expansion_consensus && c.match_gate_fraction <= 0; }
+
+std::size_t frame_storage_bytes() {
+  return std::size_t(cap::kMaxKeypointsPerFrame) * (sizeof(Keypoint) + std::size_t(cap::kMaxDescriptorBytes)) + 64;
+}
+
+bool carve_frame(ByteArena* arena, FeatureFrame* f) {
+  f->keypoint_storage = arena->allocate_array<Keypoint>(cap::kMaxKeypointsPerFrame);
+  f->descriptor_storage =
+      Span<std::uint8_t>(static_cast<std::uint8_t*>(arena->allocate(
+                             std::size_t(cap::kMaxKeypointsPerFrame) * cap::kMaxDescriptorBytes, 16)),
+                         std::size_t(cap::kMaxKeypointsPerFrame) * cap::kMaxDescriptorBytes);
+  return !f->keypoint_storage.empty() && f->descriptor_storage.data() != nullptr;
+}
+
+}  // namespace
+
+std::size_t ExpansionDetector::arena_bytes_needed(const ExpansionConfig& config, int width_px, int height_px) {
+  std::size_t bytes = std::size_t(cap::kFeatureHistoryFrames) * frame_storage_bytes();
+  bytes += std::size_t(cap::kMaxMatches) * (sizeof(FeatureMatch) + sizeof(float) + sizeof(std::int16_t)) + 64;
+  if (paper_mode(config)) bytes += frame_storage_bytes() + std::size_t(width_px) * std::size_t(height_px) + 64;
+  return bytes;
+}
+
+bool ExpansionDetector::init(const ExpansionConfig& config, int width_px, int height_px, ByteArena* arena,
+                             cv::MatAllocator* mat_allocator, ForeignCallObserver* observer) {
+  ready_ = false;
+  config_ = config;
+  config_.interval_frames = std::clamp(config.interval_frames, 1, cap::kFeatureHistoryFrames - 1);
+  config_.confirm_window_frames = std::clamp(config.confirm_window_frames, 1, cap::kDetectionHistoryFrames);
+  config_.confirm_min_frames = std::clamp(config.confirm_min_frames, 1, config_.confirm_window_frames);
+  if (width_px <= 0 || height_px <= 0 || width_px > cap::kMaxImageWidth_px || height_px > cap::kMaxImageHeight_px)
+    return false;
+  width_px_ = width_px;
+  height_px_ = height_px;
+  observer_ = observer;
+  roi_ = diagonal_fov_roi(intrinsics_from_diagonal_fov(width_px, height_px, config_.camera_fov_diag_deg),
+                          config_.roi_fov_diag_deg);
+  if (roi_.width < 16 || roi_.height < 16) return false;
+  if (!frontend_.init(config_.features, mat_allocator)) return false;
+  for (FeatureFrame& f : ring_)
+    if (!carve_frame(arena, &f)) return false;
+  matches_ = arena->allocate_array<FeatureMatch>(cap::kMaxMatches);
+  match_best_distance_ = arena->allocate_array<float>(cap::kMaxKeypointsPerFrame);
+  match_best_ref_ = arena->allocate_array<std::int16_t>(cap::kMaxKeypointsPerFrame);
+  if (matches_.empty() || match_best_distance_.empty() || match_best_ref_.empty()) return false;
+  if (paper_mode(config_)) {
+    if (!carve_frame(arena, &paper_previous_)) return false;
+    auto* pixels = static_cast<std::uint8_t*>(arena->allocate(std::size_t(roi_.width) * roi_.height, 16));
+    if (pixels == nullptr) return false;
+    paper_previous_roi_ = MutableGreyImage{pixels, roi_.width, roi_.height, roi_.width};
+  }
+  reset();
+  ready_ = true;
+  return true;
+}
+
+void ExpansionDetector::reset() {
+  ring_head_ = ring_count_ = 0;
+  recent_head_ = recent_count_ = 0;
+  result_ = ExpansionResult{};
+  result_.roi = roi_;
+}
+
+int ExpansionDetector::history_slots() const { return cap::kFeatureHistoryFrames; }
+
+FeatureFrame* ExpansionDetector::select_reference(double t_s) {
+  // ring_ holds ring_count_ frames before the current one; age 1 = previous.
+  auto slot_at_age = [this](int age) -> FeatureFrame* {
+    const int idx = ((ring_head_ - age) % history_slots() + history_slots()) % history_slots();
+    return &ring_[idx];
+  };
+  if (config_.interval_s > 0.0) {
+    for (int age = 1; age <= ring_count_; ++age) {
+      FeatureFrame* f = slot_at_age(age);
+      if (t_s - f->t_s >= config_.interval_s - 1e-9) return f;
+    }
+    return nullptr;  // not enough time covered yet
+  }
+  if (ring_count_ < config_.interval_frames) return nullptr;
+  return slot_at_age(config_.interval_frames);
+}
+
+bool ExpansionDetector::update_hysteresis(bool state) {
+  recent_states_[recent_head_] = state;
+  recent_head_ = (recent_head_ + 1) % config_.confirm_window_frames;
+  recent_count_ = std::min(recent_count_ + 1, config_.confirm_window_frames);
+  int on = 0;
+  for (int i = 0; i < recent_count_; ++i) on += recent_states_[i] ? 1 : 0;
+  return state && on >= config_.confirm_min_frames;
+}
+
+const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, double t_s, std::int64_t frame_index) {
+  result_.frame_index = frame_index;
+  result_.t_s = t_s;
+  result_.roi = roi_;
+  result_.state = result_.obstacle = result_.hover = false;
+  if (!ready_ || !frame.valid() || frame.width_px != width_px_ || frame.height_px != height_px_ ||
+      !std::isfinite(t_s)) {
+    ++bad_frames_;
+    result_.skip = ExpansionSkip::kBadFrame;
+    return result_;
+  }
+  const GreyImageView roi_view = frame.crop(roi_.x, roi_.y, roi_.width, roi_.height);
+  const bool paper = paper_mode(config_);
+
+  // Line 8: describe the current frame once, into the ring's next slot.
+  FeatureFrame* current = &ring_[ring_head_];
+  // In seconds mode the slot being overwritten may be the only one old enough; fine, it is older still.
+  FeatureFrame* reference = select_reference(t_s);
+  if (reference == current) reference = nullptr;
+  frontend_.describe(roi_view, current, observer_);
+  current->t_s = t_s;
+  current->frame_index = frame_index;
+  if (current->truncated) ++truncated_frames_;
+  result_.keypoints = current->count;
+
+  if (paper && ring_count_ >= 1) {
+    // The literal Algorithm 1: F_{t-1} is described again at this step.
+    frontend_.describe(paper_previous_roi_.view(), &paper_previous_, observer_);
+    paper_previous_.t_s = reference != nullptr ? reference->t_s : t_s;
+    paper_previous_.frame_index = reference != nullptr ? reference->frame_index : -1;
+    reference = &paper_previous_;
+  }
+
+  if (reference == nullptr) {
+    result_.skip = ExpansionSkip::kWarmingUp;
+    result_.reference_frame_index = -1;
+    result_.matches = result_.growing = result_.kept = 0;
+  } else {
+    result_.reference_frame_index = reference->frame_index;
+    result_.interval_s = t_s - reference->t_s;
+    result_.interval_frames = static_cast<int>(frame_index - reference->frame_index);
+    MatchConfig mc;
+    mc.ratio = config_.match_ratio;
+    mc.mutual_check = config_.mutual_check;
+    mc.max_displacement_px = config_.match_gate_fraction * std::hypot(float(roi_.width), float(roi_.height));
+    const int n = match_features(*reference, *current, mc, MatchScratch{match_best_distance_, match_best_ref_}, matches_);
+    if (reference->count == 0 || current->count == 0) {
+      result_.skip = ExpansionSkip::kNoFeatures;
+      result_.matches = result_.growing = result_.kept = 0;
+    } else {
+      measure_expansion(*reference, *current, Span<const FeatureMatch>(matches_.data(), std::size_t(n)), config_,
+                        float(roi_.width), float(roi_.height), &scratch_, &result_);
+    }
+  }
+  result_.obstacle = update_hysteresis(result_.skip == ExpansionSkip::kNone && result_.state);
+  if (!result_.obstacle) result_.hover = false;
+
+  if (paper) {  // keep this frame's pixels to describe again next step
+    for (int y = 0; y < roi_.height; ++y) std::memcpy(paper_previous_roi_.row(y), roi_view.row(y), std::size_t(roi_.width));
+  }
+  ring_head_ = (ring_head_ + 1) % history_slots();
+  ring_count_ = std::min(ring_count_ + 1, history_slots() - 1);
+  return result_;
+}
+
+}  // namespace loom

@@ -1,0 +1,76 @@
+// Seed 000, Algorithm 1 (obstacle detection) as a per-frame step:
+// ROI (line 7), keypoints (line 8), matching (line 9), growth, hulls and
+// state (lines 10-13), position tau (line 14).
+// Departures (all options, see ExpansionConfig; paper() turns them off):
+//  - each frame is described once and kept in a ring of described frames;
+//    the current frame is compared with a reference chosen by an interval
+//    in frames or seconds (the paper compares consecutive frames and
+//    describes both at every step; with paper mode it still does);
+//  - one-expansion-centre consensus, minimum kept points and hull size;
+//  - hysteresis over frames before the obstacle flag rises.
+// Memory: everything is carved from the caller's arena at init().
+#pragma once
+#include <cstdint>
+
+#include "algo/byte_arena.hpp"
+#include "algo/expansion_config.hpp"
+#include "algo/expansion_measure.hpp"
+#include "algo/expansion_result.hpp"
+#include "algo/feature_frontend.hpp"
+
+namespace loom {
+
+class ExpansionDetector {
+ public:
+  // Bytes init() will carve for these settings (for the memory map).
+  static std::size_t arena_bytes_needed(const ExpansionConfig& config, int width_px, int height_px);
+
+  // Initialisation only: creates the OpenCV detector and carves storage.
+  bool init(const ExpansionConfig& config, int width_px, int height_px, ByteArena* arena,
+            cv::MatAllocator* mat_allocator = nullptr, ForeignCallObserver* observer = nullptr);
+
+  // One frame in, one result out. A frame of the wrong size or with no
+  // pixels is refused (skip = kBadFrame, counted) and changes nothing.
+  const ExpansionResult& process(const GreyImageView& frame, double t_s, std::int64_t frame_index);
+
+  // Forget the history (after a maneuver the scene is new).
+  void reset();
+
+  const ExpansionConfig& config() const { return config_; }
+  const PixelRect& roi() const { return roi_; }
+  const ExpansionResult& last() const { return result_; }
+  std::uint32_t bad_frames() const { return bad_frames_; }
+  std::uint32_t truncated_frames() const { return truncated_frames_; }
+
+ private:
+  int history_slots() const;
+  FeatureFrame* select_reference(double t_s);
+  bool update_hysteresis(bool state);
+
+  ExpansionConfig config_{};
+  int width_px_ = 0, height_px_ = 0;
+  PixelRect roi_{};
+  FeatureFrontend frontend_;
+  ForeignCallObserver* observer_ = nullptr;
+
+  FeatureFrame ring_[cap::kFeatureHistoryFrames];
+  int ring_head_ = 0;    // next slot to write
+  int ring_count_ = 0;   // described frames held
+  FeatureFrame paper_previous_;          // paper mode: re-described each step
+  MutableGreyImage paper_previous_roi_;  // its pixels
+
+  Span<FeatureMatch> matches_;
+  Span<float> match_best_distance_;
+  Span<std::int16_t> match_best_ref_;
+  ExpansionScratch scratch_;
+  ExpansionResult result_;
+
+  bool recent_states_[cap::kDetectionHistoryFrames] = {};
+  int recent_head_ = 0, recent_count_ = 0;
+
+  std::uint32_t bad_frames_ = 0;
+  std::uint32_t truncated_frames_ = 0;
+  bool ready_ = false;
+};
+
+}  // namespace loom

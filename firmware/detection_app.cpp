@@ -1,0 +1,150 @@
+// See detection_app.hpp. The task table below is the module's timetable.
+#include "firmware/detection_app.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace loom::fw {
+
+std::size_t DetectionApp::startup_bytes(const AppConfig& config) {
+  return FramePool::required_bytes(config.width_px, config.height_px) + PoolMatAllocator::required_bytes() +
+         round_up_to_align(ExpansionDetector::arena_bytes_needed(config.detector, config.width_px, config.height_px)) +
+         4 * kRegionAlign_bytes;
+}
+
+bool DetectionApp::fail(const char* message) {
+  std::snprintf(error_, sizeof error_, "%s", message);
+  return false;
+}
+
+double DetectionApp::now_s() const { return static_cast<double>(schedule_clock_.now_us()) * 1e-6; }
+
+bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autopilot* autopilot, DetectionSink* sink,
+                        ForeignCallObserver* observer) {
+  config_ = config;
+  camera_ = camera;
+  autopilot_ = autopilot;
+  sink_ = sink;
+  if (camera_ == nullptr || autopilot_ == nullptr) return fail("camera and autopilot are required");
+  if (!(config_.camera_rate_hz > 0.0 && config_.camera_rate_hz <= 1000.0)) return fail("camera_rate_hz out of range");
+  if (camera_->width_px() != config_.width_px || camera_->height_px() != config_.height_px)
+    return fail("camera frame size differs from the configured size");
+
+  memory_.emplace(startup_bytes(config_));
+  if (!memory_->ok()) return fail("start-up memory refused by the system");
+  pools_.emplace(*memory_);
+  if (!frames_.init(*pools_, config_.width_px, config_.height_px)) return fail("frame pool refused");
+  if (!mat_allocator_.init(*pools_)) return fail("OpenCV matrix pool refused");
+  const std::size_t detector_bytes =
+      ExpansionDetector::arena_bytes_needed(config_.detector, config_.width_px, config_.height_px);
+  auto* detector_memory = static_cast<std::byte*>(pools_->carve("detector", detector_bytes, kRegionAlign_bytes));
+  if (detector_memory == nullptr) return fail("detector region refused");
+  detector_arena_ = ByteArena(detector_memory, detector_bytes);
+  if (!detector_.init(config_.detector, config_.width_px, config_.height_px, &detector_arena_, &mat_allocator_,
+                      observer))
+    return fail("detector refused its configuration (image size, ROI or feature type)");
+  detector_arena_.seal();
+
+  // clang-format off
+  const Task table[] = {
+    // function       context  name       rate_hz                  budget_us                  priority
+    {&capture_task,   this,    "capture", config_.camera_rate_hz,  config_.budgets.capture_us, 0},
+    {&detect_task,    this,    "detect",  config_.camera_rate_hz,  config_.budgets.detect_us,  1},
+    {&decide_task,    this,    "decide",  config_.camera_rate_hz,  config_.budgets.decide_us,  2},
+    {&log_task,       this,    "log",     config_.camera_rate_hz,  config_.budgets.log_us,     3},
+  };
+  // clang-format on
+  const TableCheck check = scheduler_.init(table);
+  if (!check.ok()) return fail(to_string(check.error));
+  pools_->seal();
+  return true;
+}
+
+TickResult DetectionApp::tick() {
+  const auto period_us = static_cast<std::int64_t>(std::llround(1e6 / config_.camera_rate_hz));
+  return scheduler_.tick(period_us, config_.tick_budget_us > 0 ? config_.tick_budget_us : period_us);
+}
+
+void DetectionApp::capture_task(void* self) {
+  auto& app = *static_cast<DetectionApp*>(self);
+  if (app.end_of_stream_) return;
+  if (app.have_pending_) {  // detect has not caught up: this frame would overwrite it
+    ++app.counters_.frames_dropped_busy;
+    return;
+  }
+  const MutableGreyImage slot = app.frames_.acquire();
+  if (slot.data == nullptr) {
+    ++app.counters_.frames_dropped_busy;
+    return;
+  }
+  hal::CameraFrame frame;
+  const hal::CameraStatus status = app.camera_->next_frame(slot, &frame);
+  if (status == hal::CameraStatus::kOk) {
+    app.pending_slot_ = slot;
+    app.pending_frame_ = frame;
+    app.have_pending_ = true;
+    ++app.counters_.frames_captured;
+    return;
+  }
+  app.frames_.release(slot.data);
+  if (status == hal::CameraStatus::kEndOfStream) app.end_of_stream_ = true;
+  if (status == hal::CameraStatus::kError) ++app.counters_.camera_errors;
+}
+
+void DetectionApp::detect_task(void* self) {
+  auto& app = *static_cast<DetectionApp*>(self);
+  if (!app.have_pending_) return;
+  if (app.have_done_) {  // log never ran: free its frame before reusing the slot
+    app.frames_.release(app.done_slot_.data);
+    app.have_done_ = false;
+  }
+  const hal::CameraFrame& f = app.pending_frame_;
+  const ExpansionResult& r =
+      app.detector_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, f.source_id);
+  app.have_pending_ = false;
+  app.done_slot_ = app.pending_slot_;
+  app.done_frame_ = f;
+  app.have_done_ = true;
+  if (r.skip != ExpansionSkip::kBadFrame) app.last_detection_s_ = app.now_s();
+  if (r.skip == ExpansionSkip::kNone) ++app.counters_.frames_evaluated;
+  if (r.obstacle) ++app.counters_.obstacle_frames;
+  if (r.hover) ++app.counters_.hover_frames;
+}
+
+void DetectionApp::decide_task(void* self) {
+  auto& app = *static_cast<DetectionApp*>(self);
+  const double now = app.now_s();
+  hal::VehicleState state;
+  if (!app.autopilot_->read_state(&state)) ++app.counters_.invalid_states;
+
+  const ExpansionResult& r = app.detector_.last();
+  const bool warming_up = app.last_detection_s_ < 0;
+  const bool stale = !warming_up && now - app.last_detection_s_ > app.config_.max_detection_age_s;
+  hal::VehicleCommand command = hal::VehicleCommand::kContinueMission;
+  if (stale) {
+    command = hal::VehicleCommand::kHover;
+    ++app.counters_.stale_hovers;
+  } else if (r.obstacle || r.hover) {
+    command = hal::VehicleCommand::kHover;
+  }
+  const bool changed = command != app.last_command_;
+  const bool refresh_due = now - app.last_command_s_ >= 1.0 / app.config_.command_refresh_hz;
+  if (!changed && !refresh_due) return;
+  if (app.autopilot_->send_command(app.schedule_clock_.now_us(), command)) {
+    ++app.counters_.commands_sent;
+  } else {
+    ++app.counters_.commands_refused;
+  }
+  app.last_command_ = command;
+  app.last_command_s_ = now;
+}
+
+void DetectionApp::log_task(void* self) {
+  auto& app = *static_cast<DetectionApp*>(self);
+  if (!app.have_done_) return;
+  if (app.sink_ != nullptr) app.sink_->on_frame(app.done_frame_, app.detector_.last(), app.last_command_);
+  app.frames_.release(app.done_slot_.data);
+  app.have_done_ = false;
+}
+
+}  // namespace loom::fw

@@ -1,0 +1,107 @@
+// The flight module's application: start-up (memory pools sized once from
+// the configuration, then sealed), the task table, and one cooperative tick.
+//
+//   camera -> [capture] -> frame slot -> [detect] -> ExpansionResult
+//          -> [decide] -> Autopilot command -> [log] -> DetectionSink
+//
+// Safe reactions: an obstacle (or the hover condition) commands hover; a
+// detection older than max_detection_age_s (perception stalled: camera
+// errors, detector overruns) commands hover too; a full frame pool drops
+// the newest frame (counted). The decision is hover-or-continue until the
+// avoidance of the next issue takes its place.
+#pragma once
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+
+#include "algo/expansion_detector.hpp"
+#include "firmware/app_config.hpp"
+#include "firmware/detection_sink.hpp"
+#include "firmware/memory_pools.hpp"
+#include "firmware/pool_mat_allocator.hpp"
+#include "firmware/scheduler.hpp"
+#include "hal/autopilot.hpp"
+#include "hal/camera.hpp"
+#include "hal/clock.hpp"
+
+namespace loom::fw {
+
+struct AppCounters {
+  std::uint32_t frames_captured = 0;
+  std::uint32_t frames_evaluated = 0;  // the detector compared two frames
+  std::uint32_t camera_errors = 0;     // kError from the camera (frame lost, stream goes on)
+  std::uint32_t frames_dropped_busy = 0;  // no free slot: the newest frame is dropped
+  std::uint32_t stale_hovers = 0;      // hover because perception stalled
+  std::uint32_t obstacle_frames = 0;
+  std::uint32_t hover_frames = 0;
+  std::uint32_t commands_sent = 0;
+  std::uint32_t commands_refused = 0;  // the autopilot link refused a command
+  std::uint32_t invalid_states = 0;    // no usable vehicle state (NaN, link down)
+};
+
+class DetectionApp {
+ public:
+  DetectionApp(const hal::Clock& schedule_clock, const hal::Clock& duration_timer)
+      : schedule_clock_(schedule_clock), scheduler_(schedule_clock, duration_timer) {}
+  DetectionApp(const DetectionApp&) = delete;
+  DetectionApp& operator=(const DetectionApp&) = delete;
+
+  // Sizes and carves every pool, creates the detector, checks the task
+  // table, seals. `observer` (nullable) sees the detector's OpenCV calls.
+  // Returns false with a message in error() when anything is refused.
+  bool init(const AppConfig& config, hal::Camera* camera, hal::Autopilot* autopilot, DetectionSink* sink,
+            ForeignCallObserver* observer = nullptr);
+
+  // One pass of the task table; the tick lasts one camera period.
+  TickResult tick();
+  bool end_of_stream() const { return end_of_stream_; }
+
+  // Bytes start-up obtains for this configuration (printed in the memory map).
+  static std::size_t startup_bytes(const AppConfig& config);
+  void print_memory_map(std::FILE* out) const { pools_->print_memory_map(out); }
+  const Scheduler& scheduler() const { return scheduler_; }
+  const AppCounters& counters() const { return counters_; }
+  const ExpansionDetector& detector() const { return detector_; }
+  const PoolMatAllocator& mat_allocator() const { return mat_allocator_; }
+  const MemoryPools& pools() const { return *pools_; }
+  const char* error() const { return error_; }
+
+ private:
+  static void capture_task(void* self);
+  static void detect_task(void* self);
+  static void decide_task(void* self);
+  static void log_task(void* self);
+  bool fail(const char* message);
+  double now_s() const;
+
+  const hal::Clock& schedule_clock_;
+  Scheduler scheduler_;
+  AppConfig config_{};
+  hal::Camera* camera_ = nullptr;
+  hal::Autopilot* autopilot_ = nullptr;
+  DetectionSink* sink_ = nullptr;
+
+  std::optional<StartupMemory> memory_;  // the one start-up allocation
+  std::optional<MemoryPools> pools_;     // carved from it, then sealed
+  FramePool frames_;
+  PoolMatAllocator mat_allocator_;
+  ByteArena detector_arena_;
+  ExpansionDetector detector_;
+
+  // The frame handed from capture to detect, and the one detect finished.
+  MutableGreyImage pending_slot_{};
+  hal::CameraFrame pending_frame_{};
+  MutableGreyImage done_slot_{};
+  hal::CameraFrame done_frame_{};
+  bool have_pending_ = false;
+  bool have_done_ = false;
+  double last_detection_s_ = -1;
+
+  hal::VehicleCommand last_command_ = hal::VehicleCommand::kContinueMission;
+  double last_command_s_ = -1e9;
+  bool end_of_stream_ = false;
+  AppCounters counters_{};
+  char error_[160] = "";
+};
+
+}  // namespace loom::fw

@@ -1,0 +1,20 @@
+// Where the app's per-frame results go: the log task hands each evaluated
+// frame to a sink. On the target that is telemetry; in host_sim it is
+// detections.csv and the pictures. The sink sees views only and must not keep them.
+#pragma once
+
+#include "algo/expansion_result.hpp"
+#include "hal/autopilot.hpp"
+#include "hal/camera.hpp"
+
+namespace loom::fw {
+
+class DetectionSink {
+ public:
+  virtual ~DetectionSink() = default;
+  // `frame` is the frame the result is about (still in its pool slot).
+  virtual void on_frame(const hal::CameraFrame& frame, const ExpansionResult& result,
+                        hal::VehicleCommand command) = 0;
+};
+
+}  // namespace loom::fw

@@ -1,0 +1,321 @@
+// See recorded_camera.hpp. open() is initialisation (it may allocate: the
+// frame list, the text of labels.txt/timestamps.txt, the result message);
+// next_frame() uses only the fixed buffers of the object and pgm_io's POSIX
+// reads, so a replay is allocation-free after start-up.
+#include "hal/sim/recorded_camera.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "hal/sim/pgm_io.hpp"
+
+namespace loom::sim {
+namespace {
+
+constexpr char kFramePrefix[] = "frame_";
+constexpr char kFrameSuffix[] = ".pgm";
+constexpr std::size_t kPrefixChars = sizeof kFramePrefix - 1;
+constexpr std::size_t kSuffixChars = sizeof kFrameSuffix - 1;
+// 18 decimal digits always fit an int64; longer numbers are not frame names.
+constexpr std::size_t kMaxFrameDigits = 18;
+constexpr std::size_t kMaxFrameNameChars = kPrefixChars + kMaxFrameDigits + kSuffixChars;
+// Beyond ~31 years a time in seconds is a unit mistake, and microseconds of it
+// would no longer be exact in a double.
+constexpr double kMaxAbsTimestamp_s = 1e9;
+
+struct ParsedName {
+  std::int64_t id = 0;
+  std::uint8_t digit_count = 0;
+};
+
+// Strict: "frame_" digits ".pgm" and nothing else. frame_007.pgm is N = 7;
+// frame_.pgm, frame_x.pgm, frame_-1.pgm, frame_1.pgm.bak are not frames.
+bool parse_frame_name(const char* name, ParsedName* out) {
+  const std::size_t length = std::strlen(name);
+  if (length <= kPrefixChars + kSuffixChars) return false;
+  if (std::strncmp(name, kFramePrefix, kPrefixChars) != 0) return false;
+  if (std::strcmp(name + length - kSuffixChars, kFrameSuffix) != 0) return false;
+  const std::size_t digits = length - kPrefixChars - kSuffixChars;
+  if (digits > kMaxFrameDigits) return false;
+  std::int64_t id = 0;
+  for (std::size_t i = kPrefixChars; i < kPrefixChars + digits; ++i) {
+    if (name[i] < '0' || name[i] > '9') return false;
+    id = id * 10 + (name[i] - '0');
+  }
+  out->id = id;
+  out->digit_count = static_cast<std::uint8_t>(digits);
+  return true;
+}
+
+std::vector<std::string> split_whitespace(const std::string& text) {
+  std::vector<std::string> tokens;
+  std::istringstream in(text);
+  std::string token;
+  while (in >> token) tokens.push_back(token);
+  return tokens;
+}
+
+enum class FrameList : std::uint8_t { kAbsent, kRead, kBad };
+
+// labels.txt and timestamps.txt share a shape: optional, and when present
+// exactly one white-space separated token per frame. On kBad, *problem says why.
+FrameList read_frame_list(const std::string& path, std::size_t frame_count, const char* noun,
+                          std::vector<std::string>* tokens, std::string* problem) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0 && errno == ENOENT) return FrameList::kAbsent;
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  if (S_ISREG(info.st_mode) && in) text << in.rdbuf();
+  if (!S_ISREG(info.st_mode) || !in || in.bad()) {
+    *problem = path + ": cannot be read";
+    return FrameList::kBad;
+  }
+  *tokens = split_whitespace(text.str());
+  if (tokens->size() != frame_count) {
+    *problem = path + ": " + std::to_string(tokens->size()) + " " + noun + " for " + std::to_string(frame_count) +
+               " frames";
+    return FrameList::kBad;
+  }
+  return FrameList::kRead;
+}
+
+std::string size_text(int width_px, int height_px) {
+  return std::to_string(width_px) + "x" + std::to_string(height_px);
+}
+
+}  // namespace
+
+const char* to_string(RecordingError error) {
+  switch (error) {
+    case RecordingError::kOk: return "ok";
+    case RecordingError::kBadConfig: return "bad configuration";
+    case RecordingError::kPathTooLong: return "recording folder path too long";
+    case RecordingError::kCannotList: return "cannot list the recording folder";
+    case RecordingError::kNoFrames: return "no frame_N.pgm in the folder";
+    case RecordingError::kTooManyFrames: return "more frames than kMaxRecordingFrames";
+    case RecordingError::kDuplicateFrame: return "two frame files with the same number";
+    case RecordingError::kBadFrame: return "a frame header cannot be read";
+    case RecordingError::kFrameTooLarge: return "frames larger than the frame buffer capacity";
+    case RecordingError::kMixedSizes: return "frames of different sizes";
+    case RecordingError::kBadLabels: return "bad labels.txt";
+    case RecordingError::kBadTimestamps: return "bad timestamps.txt";
+  }
+  return "?";
+}
+
+void RecordedCamera::close() {
+  frames_.clear();
+  width_px_ = 0;
+  height_px_ = 0;
+  has_labels_ = false;
+  has_timestamps_ = false;
+  next_index_ = 0;
+  delivered_ = 0;
+  dropped_frames_ = 0;
+  ignored_names_ = 0;
+  path_[0] = '\0';
+  prefix_chars_ = 0;
+  last_error_[0] = '\0';
+}
+
+RecordingOpenResult RecordedCamera::open(const char* directory, const RecordedCameraConfig& config) {
+  close();
+  auto fail = [this](RecordingError error, std::string message) {
+    close();
+    return RecordingOpenResult{error, std::move(message)};
+  };
+  if (directory == nullptr || directory[0] == '\0')
+    return fail(RecordingError::kBadConfig, "no recording folder given");
+  if (!std::isfinite(config.frame_rate_hz) || config.frame_rate_hz <= 0.0)
+    return fail(RecordingError::kBadConfig,
+                "frame_rate_hz must be finite and > 0, got " + std::to_string(config.frame_rate_hz));
+
+  const std::string folder = directory;
+  const std::string prefix = folder.back() == '/' ? folder : folder + "/";
+  if (prefix.size() + kMaxFrameNameChars + 1 > sizeof path_)
+    return fail(RecordingError::kPathTooLong, folder + ": longer than " +
+                                                  std::to_string(cap::kMaxPathChars - kMaxFrameNameChars - 2) +
+                                                  " characters");
+
+  // 1. List: keep strict frame names, count the rest.
+  DIR* listing = ::opendir(directory);
+  if (listing == nullptr)
+    return fail(RecordingError::kCannotList, folder + ": " + std::strerror(errno));
+  std::vector<FrameEntry> frames;
+  std::uint32_t ignored = 0;
+  bool too_many = false;
+  for (const dirent* entry = ::readdir(listing); entry != nullptr; entry = ::readdir(listing)) {
+    const char* name = entry->d_name;
+    if (std::strcmp(name, ".") == 0 || std::strcmp(name, "..") == 0 ||
+        std::strcmp(name, "labels.txt") == 0 || std::strcmp(name, "timestamps.txt") == 0)
+      continue;
+    ParsedName parsed;
+    if (!parse_frame_name(name, &parsed)) {
+      ++ignored;
+      continue;
+    }
+    if (frames.size() == static_cast<std::size_t>(cap::kMaxRecordingFrames)) {
+      too_many = true;
+      break;
+    }
+    FrameEntry frame;
+    frame.id = parsed.id;
+    frame.digit_count = parsed.digit_count;
+    frames.push_back(frame);
+  }
+  ::closedir(listing);
+  if (too_many)
+    return fail(RecordingError::kTooManyFrames,
+                folder + ": more than " + std::to_string(cap::kMaxRecordingFrames) + " frames");
+  if (frames.empty())
+    return fail(RecordingError::kNoFrames, folder + ": no frame_N.pgm (" + std::to_string(ignored) +
+                                               " other names ignored)");
+
+  // 2. Order by N; the same N twice would make the order ambiguous.
+  std::sort(frames.begin(), frames.end(),
+            [](const FrameEntry& a, const FrameEntry& b) { return a.id < b.id; });
+  for (std::size_t i = 1; i < frames.size(); ++i)
+    if (frames[i].id == frames[i - 1].id)
+      return fail(RecordingError::kDuplicateFrame,
+                  folder + ": two files for frame number " + std::to_string(frames[i].id));
+
+  // From here on the frame list is the object's, so build_frame_path() works.
+  frames_ = std::move(frames);
+  std::memcpy(path_, prefix.c_str(), prefix.size() + 1);
+  prefix_chars_ = prefix.size();
+
+  // 3. Every header: readable, within capacity, one common size.
+  build_frame_path(frames_[0]);
+  const std::string first_path = path_;
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    build_frame_path(frames_[i]);
+    PgmInfo info;
+    const PgmError error = read_pgm_info(path_, &info);
+    if (error != PgmError::kOk)
+      return fail(RecordingError::kBadFrame, std::string(path_) + ": " + to_string(error));
+    if (info.width_px > cap::kMaxImageWidth_px || info.height_px > cap::kMaxImageHeight_px)
+      return fail(RecordingError::kFrameTooLarge,
+                  std::string(path_) + ": " + size_text(info.width_px, info.height_px) +
+                      " is larger than the frame buffer capacity " +
+                      size_text(cap::kMaxImageWidth_px, cap::kMaxImageHeight_px));
+    if (i == 0) {
+      width_px_ = info.width_px;
+      height_px_ = info.height_px;
+    } else if (info.width_px != width_px_ || info.height_px != height_px_) {
+      return fail(RecordingError::kMixedSizes,
+                  std::string(path_) + ": " + size_text(info.width_px, info.height_px) + " but " +
+                      first_path + " (the first frame) is " + size_text(width_px_, height_px_));
+    }
+  }
+
+  // 4. labels.txt: exactly one 0 or 1 per frame.
+  std::vector<std::string> tokens;
+  std::string problem;
+  const std::string labels_path = prefix + "labels.txt";
+  switch (read_frame_list(labels_path, frames_.size(), "labels", &tokens, &problem)) {
+    case FrameList::kAbsent: break;
+    case FrameList::kBad: return fail(RecordingError::kBadLabels, problem);
+    case FrameList::kRead:
+      for (std::size_t i = 0; i < tokens.size(); ++i) {
+        if (tokens[i] != "0" && tokens[i] != "1")
+          return fail(RecordingError::kBadLabels, labels_path + ": label " + std::to_string(i + 1) + " is '" +
+                                                      tokens[i] + "' (0 or 1 expected)");
+        frames_[i].label = static_cast<std::int8_t>(tokens[i][0] - '0');
+      }
+      has_labels_ = true;
+      break;
+  }
+
+  // 5. timestamps.txt: one finite time in seconds per frame, strictly
+  // increasing at microsecond resolution; otherwise i / frame_rate_hz.
+  const std::string times_path = prefix + "timestamps.txt";
+  switch (read_frame_list(times_path, frames_.size(), "times", &tokens, &problem)) {
+    case FrameList::kAbsent:
+      for (std::size_t i = 0; i < frames_.size(); ++i)
+        frames_[i].timestamp_us = std::llround(static_cast<double>(i) * 1e6 / config.frame_rate_hz);
+      break;
+    case FrameList::kBad: return fail(RecordingError::kBadTimestamps, problem);
+    case FrameList::kRead:
+      for (std::size_t i = 0; i < tokens.size(); ++i) {
+        const std::string where = times_path + ": time " + std::to_string(i + 1) + " '" + tokens[i] + "'";
+        char* end = nullptr;
+        const double t_s = std::strtod(tokens[i].c_str(), &end);
+        if (end == tokens[i].c_str() || *end != '\0')
+          return fail(RecordingError::kBadTimestamps, where + " is not a number");
+        if (!std::isfinite(t_s) || std::fabs(t_s) > kMaxAbsTimestamp_s)
+          return fail(RecordingError::kBadTimestamps, where + " is not a finite time in seconds");
+        frames_[i].timestamp_us = std::llround(t_s * 1e6);
+        if (i > 0 && frames_[i].timestamp_us <= frames_[i - 1].timestamp_us)
+          return fail(RecordingError::kBadTimestamps, where + " does not increase (microsecond resolution)");
+      }
+      has_timestamps_ = true;
+      break;
+  }
+
+  ignored_names_ = ignored;
+  return RecordingOpenResult{};
+}
+
+void RecordedCamera::build_frame_path(const FrameEntry& frame) {
+  // open() reserved room for the longest name, so this never truncates; the
+  // zeros of frame_007 come back because digit_count is that of the file name.
+  char digits[kMaxFrameDigits];
+  std::int64_t rest = frame.id;
+  for (std::size_t i = frame.digit_count; i > 0; --i) {
+    digits[i - 1] = static_cast<char>('0' + rest % 10);
+    rest /= 10;
+  }
+  char* p = path_ + prefix_chars_;
+  std::memcpy(p, kFramePrefix, kPrefixChars);
+  p += kPrefixChars;
+  std::memcpy(p, digits, frame.digit_count);
+  p += frame.digit_count;
+  std::memcpy(p, kFrameSuffix, kSuffixChars + 1);
+}
+
+void RecordedCamera::set_error(const char* reason) {
+  std::snprintf(last_error_, sizeof last_error_, "%s: %s", path_, reason);
+}
+
+hal::CameraStatus RecordedCamera::next_frame(const MutableGreyImage& destination, hal::CameraFrame* out) {
+  last_error_[0] = '\0';
+  if (next_index_ >= frames_.size()) return hal::CameraStatus::kEndOfStream;
+  const FrameEntry& frame = frames_[next_index_];
+  ++next_index_;  // whatever happens below, the stream moves on
+  build_frame_path(frame);
+  if (out == nullptr || destination.data == nullptr) {
+    ++dropped_frames_;
+    set_error("no destination buffer or frame record given");
+    return hal::CameraStatus::kError;
+  }
+  MutableGreyImage image = destination;
+  const PgmError error = read_pgm(path_, &image);
+  if (error != PgmError::kOk) {
+    ++dropped_frames_;
+    set_error(to_string(error));
+    return hal::CameraStatus::kError;
+  }
+  if (image.width_px != width_px_ || image.height_px != height_px_) {
+    ++dropped_frames_;
+    set_error("frame size changed since the recording was opened");
+    return hal::CameraStatus::kError;
+  }
+  out->image = image.view();
+  out->timestamp_us = frame.timestamp_us;
+  out->sequence = delivered_++;
+  out->source_id = frame.id;
+  out->label = frame.label;
+  return hal::CameraStatus::kOk;
+}
+
+}  // namespace loom::sim

@@ -1,0 +1,77 @@
+// Simulation port: an autopilot link that records every command it is given
+// (for replay reports, closed-loop tests and host tools) and serves a vehicle
+// state the test or simulator sets. It also plays the part of a flight
+// controller that refuses nonsense: a state with a NaN/inf field is not
+// handed out (read_state() is false and the rejection is counted) and a
+// setpoint with a NaN/inf value is not accepted (the send is false, counted,
+// and not logged). The log has a fixed capacity; entries beyond it are
+// counted, not stored.
+#pragma once
+#include <cstdint>
+
+#include "algo/capacities.hpp"
+#include "algo/fixed_vector.hpp"
+#include "hal/autopilot.hpp"
+
+namespace loom::sim {
+
+enum class CommandKind : std::uint8_t { kAttitude, kVelocity, kCommand };
+
+const char* to_string(CommandKind kind);
+
+// One accepted send; only the member named by `kind` is meaningful.
+struct CommandLogEntry {
+  std::int64_t t_us = 0;
+  CommandKind kind = CommandKind::kCommand;
+  hal::AttitudeSetpoint attitude;
+  hal::VelocitySetpoint velocity;
+  hal::VehicleCommand command = hal::VehicleCommand::kContinueMission;
+};
+
+using CommandLog = FixedVector<CommandLogEntry, cap::kMaxCommandLogEntries>;
+
+class RecordingAutopilot final : public hal::Autopilot {
+ public:
+  RecordingAutopilot() = default;
+
+  // hal::Autopilot. With the link kDown every call returns false (nothing is
+  // sent or read, counted in link_down_refusals()); kStale changes nothing
+  // here, judging staleness is the caller's job.
+  bool read_state(hal::VehicleState* out) override;
+  bool send_attitude(std::int64_t t_us, const hal::AttitudeSetpoint& setpoint) override;
+  bool send_velocity(std::int64_t t_us, const hal::VelocitySetpoint& setpoint) override;
+  bool send_command(std::int64_t t_us, hal::VehicleCommand command) override;
+  hal::LinkStatus link_status() const override { return link_status_; }
+
+  // Simulator / test side.
+  void set_state(const hal::VehicleState& state) { state_ = state; }
+  void set_link_status(hal::LinkStatus status) { link_status_ = status; }
+
+  const CommandLog& log() const { return log_; }
+  void clear_log() { log_.clear(); }
+  // Accepted sends that did not fit in the log (the send still succeeded).
+  std::uint32_t log_overflows() const { return log_.overflow_count(); }
+  // read_state() calls refused because a field was NaN or infinite.
+  std::uint32_t rejected_states() const { return rejected_states_; }
+  // Sends refused because a value was NaN or infinite.
+  std::uint32_t rejected_setpoints() const { return rejected_setpoints_; }
+  // Calls refused because the link was set kDown.
+  std::uint32_t link_down_refusals() const { return link_down_refusals_; }
+
+  // Host tools: the log as CSV, one row per entry:
+  // t_us,kind,roll_rad,pitch_rad,yaw_rate_radps,climb_rate_mps,vel_n_mps,vel_e_mps,vel_d_mps,command
+  // (fields that do not apply to the kind are empty). False if the file cannot be written.
+  bool write_csv(const char* path) const;
+
+ private:
+  bool accept(const CommandLogEntry& entry, bool values_finite);
+
+  hal::VehicleState state_;
+  hal::LinkStatus link_status_ = hal::LinkStatus::kUp;
+  CommandLog log_;
+  std::uint32_t rejected_states_ = 0;
+  std::uint32_t rejected_setpoints_ = 0;
+  std::uint32_t link_down_refusals_ = 0;
+};
+
+}  // namespace loom::sim

@@ -1,0 +1,14 @@
+// A picture of one detection (seed 000, Figs. 7, 10 and 12-14): the frame,
+// the ROI, the kept keypoints of both frames, both convex hulls, the free
+// zones of Eq. (8)-(9) and the ratios, written as PPM.
+#pragma once
+
+#include "algo/expansion_result.hpp"
+#include "algo/image_view.hpp"
+#include "hal/sim/pgm_io.hpp"
+
+namespace loom::sim {
+
+sim::PgmError write_detection_picture(const char* path, const GreyImageView& frame, const ExpansionResult& result);
+
+}  // namespace loom::sim

@@ -1,0 +1,19 @@
+// Command-line overrides of the detector's configuration, shared by the
+// host tools (--paper, --feature, --interval-frames, --interval-s,
+// --ttc-threshold-s, --ratio, --area-threshold, --size-threshold).
+#pragma once
+#include <string>
+
+#include "algo/expansion_config.hpp"
+#include "host_sim/cli_args.hpp"
+
+namespace loom::sim {
+
+// False with a reason for a value that does not parse or is out of range.
+bool detector_config_from_args(const CliArgs& args, ExpansionConfig* config, std::string* error);
+
+// The option names above, for CliArgs::first_unknown lists.
+extern const char* const kDetectorOptionNames[];
+inline constexpr int kDetectorOptionCount = 8;
+
+}  // namespace loom::sim

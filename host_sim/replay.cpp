@@ -1,0 +1,87 @@
+#include "host_sim/replay.hpp"
+
+#include "firmware/budget_report.hpp"
+#include "firmware/detection_app.hpp"
+#include "hal/sim/host_clock.hpp"
+#include "hal/sim/recorded_camera.hpp"
+#include "hal/sim/recording_autopilot.hpp"
+#include "host_sim/csv_detection_sink.hpp"
+
+namespace loom::sim {
+
+bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::string* error) {
+  RecordedCamera camera;
+  RecordedCameraConfig camera_config;
+  camera_config.frame_rate_hz = options.frame_rate_hz;
+  const RecordingOpenResult opened = camera.open(options.recording_dir.c_str(), camera_config);
+  if (!opened.ok()) {
+    *error = opened.message;
+    return false;
+  }
+  fw::AppConfig config;
+  config.width_px = camera.width_px();
+  config.height_px = camera.height_px();
+  config.detector = options.detector;
+  config.camera_rate_hz = options.frame_rate_hz;
+  config.tick_budget_us = options.tick_budget_us;
+  if (camera.has_timestamps() && camera.frame_count() > 1) {
+    const double span_s =
+        static_cast<double>(camera.frame_timestamp_us(camera.frame_count() - 1) - camera.frame_timestamp_us(0)) * 1e-6;
+    if (span_s > 0) config.camera_rate_hz = static_cast<double>(camera.frame_count() - 1) / span_s;
+  }
+
+  CsvDetectionSink sink;
+  if (!sink.open(options.out_dir, options.write_pictures, error)) return false;
+  RecordingAutopilot autopilot;
+  hal::VehicleState state;
+  state.valid = true;
+  autopilot.set_state(state);
+  hal::SteppedClock schedule_clock;
+  HostMonotonicClock task_timer;
+  fw::DetectionApp app(schedule_clock, task_timer);
+  if (!app.init(config, &camera, &autopilot, &sink)) {
+    *error = std::string("start-up failed: ") + app.error();
+    return false;
+  }
+  if (options.report != nullptr) {
+    std::fprintf(options.report, "start-up: %zu bytes of pools for %dx%d\n", fw::DetectionApp::startup_bytes(config),
+                 config.width_px, config.height_px);
+    app.print_memory_map(options.report);
+  }
+  const auto period_us = static_cast<std::int64_t>(1e6 / config.camera_rate_hz + 0.5);
+  while (!app.end_of_stream()) {
+    app.tick();
+    schedule_clock.advance_us(period_us);
+  }
+  sink.close();
+  autopilot.write_csv((options.out_dir + "/commands.csv").c_str());
+
+  const fw::AppCounters& c = app.counters();
+  summary->frames = static_cast<int>(c.frames_captured);
+  summary->evaluated = static_cast<int>(c.frames_evaluated);
+  summary->obstacle_frames = static_cast<int>(c.obstacle_frames);
+  summary->hover_frames = static_cast<int>(c.hover_frames);
+  summary->first_obstacle_frame = sink.first_obstacle_frame();
+  summary->camera_errors = static_cast<int>(c.camera_errors);
+  summary->pictures = sink.pictures();
+  summary->startup_bytes = fw::DetectionApp::startup_bytes(config);
+  const int detect = app.scheduler().find_task("detect");
+  summary->detect_overruns = detect >= 0 ? app.scheduler().task_stats(std::size_t(detect)).overruns : 0;
+
+  if (options.report != nullptr) {
+    fw::print_budget_report(app.scheduler(), options.report);
+    std::fprintf(options.report,
+                 "replay: frames=%d evaluated=%d obstacle_frames=%d hover_frames=%d camera_errors=%d "
+                 "dropped_busy=%u stale_hovers=%u pictures=%d first_obstacle_frame=%lld\n",
+                 summary->frames, summary->evaluated, summary->obstacle_frames, summary->hover_frames,
+                 summary->camera_errors, c.frames_dropped_busy, c.stale_hovers, summary->pictures,
+                 summary->first_obstacle_frame);
+  }
+  if (sink.write_errors() > 0) {
+    *error = "some output could not be written";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace loom::sim

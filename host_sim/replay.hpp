@@ -1,0 +1,39 @@
+// `loom_sim replay`: the firmware app, unmodified, on a recording folder
+// through the simulation port (recorded camera, recording autopilot, a
+// stepped schedule clock and the host's monotonic clock for task times).
+#pragma once
+#include <cstdio>
+#include <string>
+
+#include "algo/expansion_config.hpp"
+
+namespace loom::sim {
+
+struct ReplayOptions {
+  std::string recording_dir;
+  std::string out_dir;
+  double frame_rate_hz = 30.0;  // for recordings without timestamps.txt
+  bool write_pictures = true;
+  // Host replays let every task run each tick (see AppConfig::tick_budget_us);
+  // 0 replays the flight rule of one camera period per tick.
+  std::int64_t tick_budget_us = 10'000'000;
+  ExpansionConfig detector{};
+  std::FILE* report = stdout;   // memory map, budget report, summary; nullptr for none
+};
+
+struct ReplaySummary {
+  int frames = 0;
+  int evaluated = 0;
+  int obstacle_frames = 0;
+  int hover_frames = 0;
+  long long first_obstacle_frame = -1;  // the N of frame_N, -1 when none
+  int camera_errors = 0;
+  int pictures = 0;
+  std::size_t startup_bytes = 0;
+  unsigned detect_overruns = 0;
+};
+
+// False with a reason when the recording or the output cannot be used.
+bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::string* error);
+
+}  // namespace loom::sim

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# THE test command (README, CI): every build the project ships, each with its
+# tests.
+#   1. dependencies (only what is missing)
+#   2. host-release: configure, build, ctest
+#   3. host-debug (AddressSanitizer + UndefinedBehaviorSanitizer): configure, build, ctest
+#   4. aarch64 cross build, tests under qemu-user (toolchains/cross_test.sh)
+# Exits non-zero if any stage fails; later stages still run so that one CI run
+# shows every failure. Elapsed time is printed per stage (budget: well under
+# 20 minutes on 2 cores).
+# Environment: LOOM_SKIP_CROSS=1 skips stage 4 (quick local runs; CI does not
+# set it). LOOM_JOBS overrides the parallelism (default nproc).
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo"
+jobs="${LOOM_JOBS:-$(nproc)}"
+export LOOM_JOBS="$jobs"
+
+run_start=$(date +%s)
+results=()
+failed=0
+
+# stage NAME COMMAND...: runs the command, records its time and outcome.
+stage() {
+  local name="$1" start rc
+  shift
+  echo
+  echo "===== [$name] $*"
+  start=$(date +%s)
+  set +e
+  "$@"
+  rc=$?
+  set -e
+  local elapsed=$(($(date +%s) - start))
+  if [[ $rc -eq 0 ]]; then
+    results+=("$(printf '%-34s %-6s %5d s' "$name" ok "$elapsed")")
+  else
+    results+=("$(printf '%-34s %-6s %5d s  (exit %d)' "$name" FAILED "$elapsed" "$rc")")
+    failed=1
+  fi
+  echo "===== [$name] $([[ $rc -eq 0 ]] && echo ok || echo "FAILED (exit $rc)") in ${elapsed} s"
+  return "$rc"
+}
+
+# configure, build and test one host preset; a failed step skips the rest of it.
+host_preset() {
+  local preset="$1"
+  stage "$preset: configure" cmake --preset "$preset" || return 0
+  stage "$preset: build" cmake --build --preset "$preset" -j "$jobs" || return 0
+  # --no-tests=error: an empty suite is a failure, not a silent pass.
+  stage "$preset: ctest" ctest --preset "$preset" -j "$jobs" --no-tests=error || return 0
+}
+
+# Without the dependencies nothing else can run.
+if ! stage "dependencies" bash toolchains/install_deps.sh; then
+  echo "run_all: dependencies could not be installed" >&2
+  exit 1
+fi
+
+host_preset host-release
+host_preset host-debug
+
+if [[ "${LOOM_SKIP_CROSS:-0}" == "1" ]]; then
+  results+=("$(printf '%-34s %-6s' "aarch64 cross build + qemu ctest" skipped) (LOOM_SKIP_CROSS=1)")
+else
+  stage "aarch64 cross build + qemu ctest" bash toolchains/cross_test.sh aarch64 || true
+fi
+
+echo
+echo "===== run_all summary (-j$jobs)"
+for line in "${results[@]}"; do
+  echo "  $line"
+done
+echo "  total $(($(date +%s) - run_start)) s"
+if [[ $failed -ne 0 ]]; then
+  echo "run_all: FAILED"
+  exit 1
+fi
+echo "run_all: all stages passed"

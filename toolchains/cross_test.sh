@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# One command for the cross build: dependencies, sysroot, configure, build, and
+# the test suite run under qemu-user.
+#
+#   toolchains/cross_test.sh [aarch64]   (default; the one CI runs)
+#   toolchains/cross_test.sh armhf       (32-bit ARMv7 and later; not in CI)
+#
+# The sysroot is cached (see make_sysroot.sh) and the build directory
+# (build/aarch64 or build/armhf) is kept, so a rerun only rebuilds what changed.
+# Environment: LOOM_JOBS (parallel jobs, default nproc), LOOM_SYSROOT_CACHE.
+# Timings under emulation say nothing about the target's speed.
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo"
+
+target="${1:-aarch64}"
+case "$target" in
+  aarch64)
+    debian_arch=arm64
+    preset=aarch64
+    file_pattern='ELF 64-bit LSB .*ARM aarch64'
+    ;;
+  armhf)
+    debian_arch=armhf
+    preset=armhf
+    file_pattern='ELF 32-bit LSB .*ARM, EABI5'
+    ;;
+  *)
+    echo "usage: $0 [aarch64|armhf]" >&2
+    exit 2
+    ;;
+esac
+jobs="${LOOM_JOBS:-$(nproc)}"
+build_dir="$repo/build/$preset"
+
+stage_names=()
+stage_times=()
+stage_start=0
+begin() {
+  echo "=== cross_test [$target]: $1"
+  stage_start=$(date +%s)
+}
+end() {
+  stage_names+=("$1")
+  stage_times+=("$(($(date +%s) - stage_start))")
+}
+summary() {
+  local i
+  echo "=== cross_test [$target] summary"
+  for i in "${!stage_names[@]}"; do
+    printf '  %-22s %5s s\n' "${stage_names[$i]}" "${stage_times[$i]}"
+  done
+}
+# On any failure say where, with the stages that did finish.
+on_exit() {
+  local rc=$?
+  if [[ $rc -ne 0 ]]; then
+    summary
+    echo "=== cross_test [$target]: FAILED (exit $rc)"
+  fi
+}
+trap on_exit EXIT
+
+begin "dependencies"
+bash "$repo/toolchains/install_deps.sh" --cross
+end "dependencies"
+
+begin "sysroot"
+sysroot="$(bash "$repo/toolchains/make_sysroot.sh" "$debian_arch" | tail -n 1)"
+# The toolchain file reads this on a first configure; an existing build
+# directory keeps the LOOM_SYSROOT it was configured with.
+export LOOM_SYSROOT="$sysroot"
+end "sysroot"
+
+begin "configure (preset $preset)"
+cmake --preset "$preset"
+end "configure"
+
+begin "build (-j$jobs)"
+cmake --build --preset "$preset" -j "$jobs"
+end "build"
+
+begin "check binaries are $target"
+shopt -s nullglob
+binaries=()
+for f in "$build_dir"/bin/*; do
+  if [[ -f "$f" && -x "$f" ]]; then
+    binaries+=("$f")
+  fi
+done
+if [[ ${#binaries[@]} -eq 0 ]]; then
+  echo "no executables in $build_dir/bin" >&2
+  exit 1
+fi
+for f in "${binaries[@]}"; do
+  description="$(file -b "$f")"
+  if ! grep -Eq "$file_pattern" <<<"$description"; then
+    echo "NOT $target: ${f#"$repo"/}: $description" >&2
+    exit 1
+  fi
+  echo "  ${f#"$repo"/}: ${description%%, BuildID*}"
+done
+end "file check"
+
+begin "ctest under qemu (-j$jobs)"
+# The test presets print output on failure; --no-tests=error turns an empty
+# suite into a failure instead of a silent pass.
+ctest --preset "$preset" -j "$jobs" --no-tests=error
+end "ctest"
+
+summary
+echo "=== cross_test [$target]: PASSED (${#binaries[@]} $target binaries, sysroot $sysroot)"
