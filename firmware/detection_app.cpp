@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <opencv2/core.hpp>
+
 namespace loom::fw {
 
 std::size_t DetectionApp::startup_bytes(const AppConfig& config) {
@@ -29,6 +31,10 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
   if (!(config_.camera_rate_hz > 0.0 && config_.camera_rate_hz <= 1000.0)) return fail("camera_rate_hz out of range");
   if (camera_->width_px() != config_.width_px || camera_->height_px() != config_.height_px)
     return fail("camera frame size differs from the configured size");
+
+  // OpenCV on the calling thread only: the cooperative loop's timing is
+  // then the tasks' own, and results do not depend on a thread pool.
+  cv::setNumThreads(0);
 
   memory_.emplace(startup_bytes(config_));
   if (!memory_->ok()) return fail("start-up memory refused by the system");

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <string>
 
+#include <opencv2/core.hpp>
+
 #include "host_sim/approach_command.hpp"
 #include "host_sim/bench.hpp"
 #include "host_sim/cli_args.hpp"
@@ -60,6 +62,9 @@ int run_replay_command(const loom::sim::CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One OpenCV thread, as in flight (the firmware app sets it too); the
+  // benchmark calls the detector directly and must time the same thing.
+  cv::setNumThreads(0);
   const char* command = argc >= 2 && std::strncmp(argv[1], "--", 2) != 0 ? argv[1] : "";
   const int first = command[0] != '\0' ? 2 : 1;
   const loom::sim::CliArgs args(argc, argv, first);

@@ -1,8 +1,37 @@
+// Requirement: after start-up has sealed the pools, the flight loop makes no
+// heap allocation from project code, and OpenCV's own heap use stays flat
+// (no growth frame after frame). Global operator new and the malloc family
+// are counted in this binary (heap_counter.cpp); the detector reports its
+// OpenCV calls through a ForeignCallObserver so the two are told apart.
 #include <doctest/doctest.h>
 
 #include <cstdlib>
+#include <memory>
 
+#include "firmware/detection_app.hpp"
+#include "hal/sim/recording_autopilot.hpp"
 #include "heap_counter.hpp"
+#include "host_sim/approach_scene.hpp"
+#include "../support/memory_camera.hpp"
+
+namespace {
+
+class CountingObserver final : public loom::ForeignCallObserver {
+ public:
+  void enter() override { loom::test::enter_foreign(); }
+  void leave() override { loom::test::leave_foreign(); }
+};
+
+class CountingSink final : public loom::fw::DetectionSink {
+ public:
+  void on_frame(const loom::hal::CameraFrame&, const loom::ExpansionResult& r, loom::hal::VehicleCommand) override {
+    ++frames;
+    obstacles += r.obstacle ? 1 : 0;
+  }
+  int frames = 0, obstacles = 0;
+};
+
+}  // namespace
 
 TEST_CASE("the heap counter sees a malloc made by project code") {
   if (!loom::test::heap_hooks_active()) {
@@ -20,4 +49,73 @@ TEST_CASE("the heap counter sees a malloc made by project code") {
   loom::test::leave_foreign();
   CHECK(loom::test::heap_counts().foreign_calls >= 1);
   CHECK(loom::test::heap_counts().project_calls == 0);
+}
+
+TEST_CASE("after seal, 200 frames through the firmware app make no project heap allocation and OpenCV's heap stays flat") {
+  if (!loom::test::heap_hooks_active()) {
+    MESSAGE("skipped: sanitizer build owns malloc, so heap calls cannot be counted here");
+    return;
+  }
+  const int w = 640, h = 480;
+  loom::sim::ApproachSpec spec;
+  spec.width_px = w;
+  spec.height_px = h;
+  spec.textures_dir = std::string(LOOM_DATA_DIR) + "/textures";
+  loom::sim::ApproachScene scene;
+  REQUIRE(scene.init(spec, nullptr));
+  loom::test::MemoryCamera camera(w, h, spec.fps);
+  for (int i = 0; i < scene.frame_count(); i += 2) {
+    std::vector<std::uint8_t> pixels(std::size_t(w) * h);
+    REQUIRE(scene.render(i, loom::MutableGreyImage{pixels.data(), w, h, w}, nullptr));
+    camera.add_frame(std::move(pixels));
+  }
+  loom::sim::RecordingAutopilot autopilot;
+  loom::hal::VehicleState state;
+  state.valid = true;
+  autopilot.set_state(state);
+  loom::hal::SteppedClock clock;
+  CountingObserver observer;
+  CountingSink sink;
+  auto app = std::make_unique<loom::fw::DetectionApp>(clock, clock);
+  loom::fw::AppConfig config;
+  config.width_px = w;
+  config.height_px = h;
+  config.camera_rate_hz = spec.fps;
+  REQUIRE(app->init(config, &camera, &autopilot, &sink, &observer));
+  MESSAGE("start-up pools: " << loom::fw::DetectionApp::startup_bytes(config) << " bytes for " << w << "x" << h);
+  CHECK(app->pools().sealed());
+
+  const auto period_us = static_cast<std::int64_t>(1e6 / spec.fps);
+  const int warm_up_frames = 20, measured_frames = 200;
+  for (int i = 0; i < warm_up_frames; ++i) {
+    app->tick();
+    clock.advance_us(period_us);
+  }
+  loom::test::reset_heap_counts();
+  const std::size_t in_use_start = loom::test::heap_in_use_bytes();
+  std::size_t in_use_mid = 0, in_use_peak = in_use_start;
+  for (int i = 0; i < measured_frames; ++i) {
+    app->tick();
+    clock.advance_us(period_us);
+    const std::size_t now = loom::test::heap_in_use_bytes();
+    if (now > in_use_peak) in_use_peak = now;
+    if (i == measured_frames / 2) in_use_mid = now;
+  }
+  const std::size_t in_use_end = loom::test::heap_in_use_bytes();
+  const loom::test::HeapCounts counts = loom::test::heap_counts();
+  MESSAGE("steady state over " << measured_frames << " frames: project heap calls " << counts.project_calls
+                               << ", OpenCV heap calls " << counts.foreign_calls << " ("
+                               << counts.foreign_calls / measured_frames << " per frame); heap in use after warm-up "
+                               << in_use_start << " B, at frame 100 " << in_use_mid << " B, at frame 200 "
+                               << in_use_end << " B, peak " << in_use_peak << " B");
+  const auto pool_stats = app->mat_allocator().stats();
+  MESSAGE("OpenCV matrices from the sealed pool: " << pool_stats.pool_allocations << ", fallbacks to the heap: "
+                                                    << pool_stats.fallback_total());
+  CHECK(sink.frames >= warm_up_frames + measured_frames - 1);
+  CHECK(counts.project_calls == 0);
+  // Flat: what OpenCV holds after 200 frames is what it held after warm-up
+  // (temporaries come and go inside each call).
+  const long growth = static_cast<long>(in_use_end) - static_cast<long>(in_use_start);
+  CHECK(growth <= 64 * 1024);
+  CHECK(app->pools().refused_total() == 0);
 }
