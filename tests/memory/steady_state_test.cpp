@@ -12,7 +12,7 @@
 #include "hal/sim/recording_autopilot.hpp"
 #include "heap_counter.hpp"
 #include "host_sim/approach_scene.hpp"
-#include "../support/memory_camera.hpp"
+#include "tests/support/memory_camera.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "hal/sim/pgm_io.hpp"
-#include "tests/unit/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 using loom::GreyImageView;
 using loom::MutableGreyImage;

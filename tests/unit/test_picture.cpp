@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "host_sim/picture.hpp"
-#include "tests/unit/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 using loom::Point2f;
 using loom::sim::Picture;

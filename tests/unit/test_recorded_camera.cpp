@@ -16,7 +16,7 @@
 #include "algo/capacities.hpp"
 #include "hal/sim/pgm_io.hpp"
 #include "hal/sim/recorded_camera.hpp"
-#include "tests/unit/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 using loom::MutableGreyImage;
 using loom::hal::CameraFrame;

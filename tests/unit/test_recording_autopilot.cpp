@@ -13,7 +13,7 @@
 
 #include "algo/capacities.hpp"
 #include "hal/sim/recording_autopilot.hpp"
-#include "tests/unit/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 using loom::hal::AttitudeSetpoint;
 using loom::hal::LinkStatus;

@@ -22,7 +22,7 @@
 #include "host_sim/pinhole_camera.hpp"
 #include "host_sim/recording_writer.hpp"
 #include "host_sim/texture.hpp"
-#include "tests/unit/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace {
 

@@ -18,18 +18,24 @@ class TempFolder {
     if (::mkdtemp(pattern) != nullptr) path_ = pattern;
   }
   ~TempFolder() {
-    if (path_.empty()) return;
-    if (DIR* listing = ::opendir(path_.c_str())) {
-      for (const dirent* e = ::readdir(listing); e != nullptr; e = ::readdir(listing)) {
-        const std::string name = e->d_name;
-        if (name != "." && name != "..") ::unlink(file(name).c_str());
-      }
-      ::closedir(listing);
-    }
-    ::rmdir(path_.c_str());
+    if (!path_.empty()) remove_tree(path_);
   }
   TempFolder(const TempFolder&) = delete;
   TempFolder& operator=(const TempFolder&) = delete;
+
+  // Removes a folder and everything below it (replays write sub-folders).
+  static void remove_tree(const std::string& dir) {
+    if (DIR* listing = ::opendir(dir.c_str())) {
+      for (const dirent* e = ::readdir(listing); e != nullptr; e = ::readdir(listing)) {
+        const std::string name = e->d_name;
+        if (name == "." || name == "..") continue;
+        const std::string path = dir + "/" + name;
+        if (::unlink(path.c_str()) != 0) remove_tree(path);
+      }
+      ::closedir(listing);
+    }
+    ::rmdir(dir.c_str());
+  }
 
   bool ok() const { return !path_.empty(); }
   const std::string& path() const { return path_; }
