@@ -124,8 +124,10 @@ void DetectionApp::decide_task(void* self) {
   if (!app.autopilot_->read_state(&state)) ++app.counters_.invalid_states;
 
   const ExpansionResult& r = app.detector_.last();
-  const bool warming_up = app.last_detection_s_ < 0;
-  const bool stale = !warming_up && now - app.last_detection_s_ > app.config_.max_detection_age_s;
+  // Until the first frame is processed, start-up time counts as the last
+  // detection: a camera that never delivers leads to hover, not to flying blind.
+  if (app.last_detection_s_ < 0) app.last_detection_s_ = now;
+  const bool stale = now - app.last_detection_s_ > app.config_.max_detection_age_s;
   hal::VehicleCommand command = hal::VehicleCommand::kContinueMission;
   if (stale) {
     command = hal::VehicleCommand::kHover;
@@ -136,11 +138,11 @@ void DetectionApp::decide_task(void* self) {
   const bool changed = command != app.last_command_;
   const bool refresh_due = now - app.last_command_s_ >= 1.0 / app.config_.command_refresh_hz;
   if (!changed && !refresh_due) return;
-  if (app.autopilot_->send_command(app.schedule_clock_.now_us(), command)) {
-    ++app.counters_.commands_sent;
-  } else {
-    ++app.counters_.commands_refused;
+  if (!app.autopilot_->send_command(app.schedule_clock_.now_us(), command)) {
+    ++app.counters_.commands_refused;  // tried again next tick: the change is still pending
+    return;
   }
+  ++app.counters_.commands_sent;
   app.last_command_ = command;
   app.last_command_s_ = now;
 }

@@ -25,11 +25,13 @@ bool make_dir(const std::string& dir, std::string* error) {
 
 CsvDetectionSink::~CsvDetectionSink() { close(); }
 
-bool CsvDetectionSink::open(const std::string& out_dir, bool write_pictures, std::string* error) {
+bool CsvDetectionSink::open(const std::string& out_dir, bool write_pictures, int frame_width_px, int frame_height_px,
+                            std::string* error) {
   if (!make_dir(out_dir, error)) return false;
   write_pictures_ = write_pictures;
   if (write_pictures_) {
     pictures_dir_ = out_dir + "/pictures";
+    canvas_.assign(std::size_t(frame_width_px) * std::size_t(frame_height_px) * 3, 0);
     if (!make_dir(pictures_dir_, error)) return false;
   }
   const std::string path = out_dir + "/detections.csv";
@@ -67,7 +69,7 @@ void CsvDetectionSink::on_frame(const hal::CameraFrame& frame, const ExpansionRe
   char path[1200];
   std::snprintf(path, sizeof path, "%s/detection_%06lld.ppm", pictures_dir_.c_str(),
                 static_cast<long long>(frame.source_id));
-  if (write_detection_picture(path, frame.image, r) == PgmError::kOk)
+  if (write_detection_picture(path, frame.image, r, canvas_.data(), canvas_.size()) == PgmError::kOk)
     ++pictures_;
   else
     ++write_errors_;

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "firmware/detection_sink.hpp"
 
@@ -16,7 +17,9 @@ class CsvDetectionSink final : public fw::DetectionSink {
   ~CsvDetectionSink() override;
 
   // Creates OUT (and OUT/pictures when pictures are wanted). False with a reason.
-  bool open(const std::string& out_dir, bool write_pictures, std::string* error);
+  // frame_width/height size the picture canvas once, here.
+  bool open(const std::string& out_dir, bool write_pictures, int frame_width_px, int frame_height_px,
+            std::string* error);
   void close();
   void on_frame(const hal::CameraFrame& frame, const ExpansionResult& result, hal::VehicleCommand command) override;
 
@@ -29,6 +32,7 @@ class CsvDetectionSink final : public fw::DetectionSink {
  private:
   std::FILE* csv_ = nullptr;
   std::string pictures_dir_;
+  std::vector<std::uint8_t> canvas_;  // RGB, sized at open(): no allocation per picture
   bool write_pictures_ = false;
   int rows_ = 0, pictures_ = 0, write_errors_ = 0;
   long long first_obstacle_frame_ = -1;

@@ -7,8 +7,11 @@
 namespace loom::sim {
 using namespace colour;
 
-sim::PgmError write_detection_picture(const char* path, const GreyImageView& frame, const ExpansionResult& r) {
-  Picture picture(frame);
+sim::PgmError write_detection_picture(const char* path, const GreyImageView& frame, const ExpansionResult& r,
+                                      std::uint8_t* rgb, std::size_t rgb_bytes) {
+  if (rgb_bytes < std::size_t(frame.width_px) * std::size_t(frame.height_px) * 3) return PgmError::kWriteFailed;
+  Picture picture(rgb, frame.width_px, frame.height_px);
+  picture.draw_grey(frame);
   const float ox = static_cast<float>(r.roi.x), oy = static_cast<float>(r.roi.y);
   const float rw = static_cast<float>(r.roi.width), rh = static_cast<float>(r.roi.height);
   picture.draw_rect(ox, oy, ox + rw, oy + rh, kWhite);

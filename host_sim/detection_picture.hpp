@@ -9,6 +9,8 @@
 
 namespace loom::sim {
 
-sim::PgmError write_detection_picture(const char* path, const GreyImageView& frame, const ExpansionResult& result);
+// `rgb` is the caller's canvas of at least width x height x 3 bytes.
+sim::PgmError write_detection_picture(const char* path, const GreyImageView& frame, const ExpansionResult& result,
+                                      std::uint8_t* rgb, std::size_t rgb_bytes);
 
 }  // namespace loom::sim

@@ -31,7 +31,7 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
   }
 
   CsvDetectionSink sink;
-  if (!sink.open(options.out_dir, options.write_pictures, error)) return false;
+  if (!sink.open(options.out_dir, options.write_pictures, camera.width_px(), camera.height_px(), error)) return false;
   RecordingAutopilot autopilot;
   hal::VehicleState state;
   state.valid = true;

@@ -13,7 +13,7 @@ std::atomic<std::uint64_t> g_project_calls{0};
 std::atomic<std::uint64_t> g_foreign_calls{0};
 thread_local int t_foreign_depth = 0;
 
-void count_one() {
+[[maybe_unused]] void count_one() {
   if (t_foreign_depth > 0)
     g_foreign_calls.fetch_add(1, std::memory_order_relaxed);
   else
