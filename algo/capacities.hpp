@@ -40,4 +40,11 @@ inline constexpr int kMaxRecordingFrames = 20000;
 // "/frame_N.pgm"); a longer recording folder is refused at open.
 inline constexpr int kMaxPathChars = 1024;
 
+// Mission path (seed 000, section 4, Eq. 10-12; algo/mission_path.hpp). The
+// predefined waypoints plus the detour and rejoin waypoints inserted after an
+// avoidance (at most two pending at a time: a new plan replaces the old).
+// A mission longer than this is refused at load, an insertion without room
+// is refused and counted (MissionPath::refused_insertions).
+inline constexpr int kMaxMissionWaypoints = 64;
+
 }  // namespace loom::cap
