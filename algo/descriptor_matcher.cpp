@@ -26,6 +26,25 @@ float l2_squared(const float* a, const float* b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
+// Squared L2 of two 8-bit descriptors of kSiftLikeValues values. Plain
+// loops over a fixed length, so the compiler vectorises them; the second
+// half is skipped (partial distance elimination) when the first already
+// exceeds `limit`: the caller only needs to know it is beyond it.
+std::int32_t l2_half_u8(const std::uint8_t* a, const std::uint8_t* b) {
+  std::int32_t sum = 0;
+  for (int i = 0; i < kSiftLikeValues / 2; ++i) {
+    const std::int32_t d = std::int32_t(a[i]) - std::int32_t(b[i]);
+    sum += d * d;
+  }
+  return sum;
+}
+
+float l2_squared_u8(const std::uint8_t* a, const std::uint8_t* b, float limit) {
+  const std::int32_t first = l2_half_u8(a, b);
+  if (float(first) > limit) return float(first);
+  return float(first + l2_half_u8(a + kSiftLikeValues / 2, b + kSiftLikeValues / 2));
+}
+
 float hamming(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
   int bits = 0;
   int i = 0;
@@ -43,6 +62,7 @@ float hamming(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
 
 float descriptor_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes, bool binary) {
   if (binary) return hamming(a, b, bytes);
+  if (bytes == kSiftLikeValues) return l2_squared_u8(a, b, std::numeric_limits<float>::infinity());
   float fa[128], fb[128];  // descriptors are not guaranteed float-aligned in storage
   const int n = bytes / 4 > 128 ? 128 : bytes / 4;
   std::memcpy(fa, a, std::size_t(n) * 4);
@@ -66,6 +86,7 @@ int match_features(const FeatureFrame& ref, const FeatureFrame& cur, const Match
   const float gate_sq = config.max_displacement_px * config.max_displacement_px;
   // Squared L2 is compared against ratio^2; Hamming against ratio.
   const float ratio_cmp = ref.binary ? config.ratio : config.ratio * config.ratio;
+  const bool u8 = !ref.binary && ref.descriptor_bytes == kSiftLikeValues;
   const bool aligned = !ref.binary && (reinterpret_cast<std::uintptr_t>(ref.descriptor_storage.data()) % 4 == 0) &&
                        (reinterpret_cast<std::uintptr_t>(cur.descriptor_storage.data()) % 4 == 0);
 
@@ -81,9 +102,16 @@ int match_features(const FeatureFrame& ref, const FeatureFrame& cur, const Match
         const float dx = kc.x_px - kr.x_px, dy = kc.y_px - kr.y_px;
         if (dx * dx + dy * dy > gate_sq) continue;
       }
-      const float d = aligned ? l2_squared(reinterpret_cast<const float*>(dr),
-                                           reinterpret_cast<const float*>(cur.descriptor(j)), ref.descriptor_bytes / 4)
-                              : descriptor_distance(dr, cur.descriptor(j), ref.descriptor_bytes, ref.binary);
+      float d;
+      if (u8) {
+        // Beyond both the row's second best and the column's best, a pair cannot matter.
+        const float limit = d2 > scratch.best_distance[std::size_t(j)] ? d2 : scratch.best_distance[std::size_t(j)];
+        d = l2_squared_u8(dr, cur.descriptor(j), limit);
+      } else {
+        d = aligned ? l2_squared(reinterpret_cast<const float*>(dr), reinterpret_cast<const float*>(cur.descriptor(j)),
+                                 ref.descriptor_bytes / 4)
+                    : descriptor_distance(dr, cur.descriptor(j), ref.descriptor_bytes, ref.binary);
+      }
       if (d < d1) {
         d2 = d1;
         d1 = d;

@@ -10,7 +10,11 @@
 //    between nearby frames). It cuts the cost and the false matches; the
 //    ratio test then runs among gated candidates.
 // Written here rather than cv::BFMatcher so that it allocates nothing and
-// computes each distance once for both directions.
+// computes each distance once for both directions. Non-binary descriptors
+// are SIFT-like, 128 values, stored as floats (512 bytes, OpenCV's SIFT)
+// or as 8-bit values (128 bytes, the grid descriptor or SIFT with CV_8U);
+// 8-bit distances stop as soon as they exceed both the second best of the
+// row and the best of the column, which cannot change any result.
 #pragma once
 #include <cstdint>
 
@@ -18,6 +22,9 @@
 #include "algo/span.hpp"
 
 namespace loom {
+
+// Values of a non-binary descriptor; stored in exactly this many bytes it is 8-bit.
+inline constexpr int kSiftLikeValues = 128;
 
 struct MatchConfig {
   float ratio = 0.8f;                 // Lowe's ratio; the paper's value is 0.28
@@ -41,7 +48,7 @@ struct MatchScratch {
 int match_features(const FeatureFrame& ref, const FeatureFrame& cur, const MatchConfig& config,
                    MatchScratch scratch, Span<FeatureMatch> out);
 
-// Squared L2 distance of two float descriptors / Hamming distance of binary ones.
+// Squared L2 distance of two float or 8-bit descriptors / Hamming distance of binary ones.
 float descriptor_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes, bool binary);
 
 }  // namespace loom

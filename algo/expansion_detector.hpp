@@ -6,8 +6,13 @@
 //    the current frame is compared with a reference chosen by an interval
 //    in frames or seconds (the paper compares consecutive frames and
 //    describes both at every step; with paper mode it still does);
-//  - one-expansion-centre consensus, minimum kept points and hull size;
-//  - hysteresis over frames before the obstacle flag rises.
+//  - an interval ladder: the current frame is compared with the frames
+//    1, 2, 4, ... max_interval_frames before it and the pair whose set
+//    passes with the largest margin (or comes nearest) is reported;
+//  - one-expansion-centre consensus sets, each tested for closing and for
+//    looming against the rest of the view; minimum kept points and hull;
+//  - hysteresis over frames before the obstacle flag rises, and a hold of
+//    release_frames before it falls.
 // Memory: everything is carved from the caller's arena at init().
 #pragma once
 #include <cstdint>
@@ -45,6 +50,12 @@ class ExpansionDetector {
  private:
   int history_slots() const;
   FeatureFrame* select_reference(double t_s);
+  FeatureFrame* slot_at_age(int age);
+  // Matches `reference` against `current` and measures the pair into *out.
+  void measure_pair(const FeatureFrame& reference, const FeatureFrame& current, double t_s,
+                    std::int64_t frame_index, ExpansionResult* out);
+  // Keeps the better of result_ and trial_ in result_.
+  void keep_better_trial();
   bool update_hysteresis(bool state);
 
   ExpansionConfig config_{};
@@ -64,6 +75,13 @@ class ExpansionDetector {
   Span<std::int16_t> match_best_ref_;
   ExpansionScratch scratch_;
   ExpansionResult result_;
+  ExpansionResult trial_;  // one rung of the interval ladder
+
+  // The last confirmed obstacle, reported while the flag is held.
+  BoundingBox held_box_{};
+  FreeZones held_zones_{};
+  static constexpr int kNeverFrames = 1 << 20;  // "no obstacle yet"
+  int frames_since_obstacle_ = kNeverFrames;
 
   bool recent_states_[cap::kDetectionHistoryFrames] = {};
   int recent_head_ = 0, recent_count_ = 0;

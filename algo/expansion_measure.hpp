@@ -2,9 +2,14 @@
 // growing keypoints (Eq. 2), ratio(mkp) (Eq. 5), convex hulls (Eq. 3) and
 // their areas (Eq. 4), ratio(C) (Eq. 6), the state (Eq. 7), the hover test
 // of Algorithm 3, the extreme points (Fig. 10) and the free zones (Eq. 8-9).
-// Departures (options in ExpansionConfig): the one-expansion-centre
-// consensus before the hulls, a minimum of kept points and of hull area,
-// and thresholds that follow the interval (ttc_threshold_s).
+// Departures (options in ExpansionConfig):
+//  - the growing matches are split into one-expansion-centre consensus
+//    sets (similarity_fit.hpp) and Eq. 3-7 are evaluated on each set, not
+//    on all matches at once (whose hull is decided by the worst outliers);
+//  - thresholds that follow the interval (ttc_threshold_s: "closing");
+//  - a second test against the rest of the view (relative_ttc_threshold_s:
+//    "looming"), Eq. 6 divided by the background set's own Eq. 6;
+//  - a minimum of kept points and of hull area.
 #pragma once
 
 #include "algo/descriptor_matcher.hpp"
@@ -14,16 +19,36 @@
 
 namespace loom {
 
+// Consensus sets examined per pair (ExpansionConfig::consensus_models is
+// clamped to it). TODO(lead): move to algo/capacities.hpp with the others.
+inline constexpr int kMaxConsensusSets = 6;
+
+// Eq. 2-6 of one consensus set, in ROI pixels.
+struct ConsensusSetStats {
+  int inliers = 0;
+  double model_scale = 0;       // the similarity's linear scale
+  bool has_centre = false;
+  Point2f centre;               // the similarity's fixed point
+  bool centre_on_set = false;   // centre within the set's box (with margin)
+  BoundingBox box;              // current frame
+  double hull_ref_px2 = 0, hull_cur_px2 = 0;
+  double ratio_c = 0;           // Eq. 6
+  double ratio_mkp = 0;         // Eq. 5
+};
+
 // Working memory for one measurement (lives inside the detector).
 struct ExpansionScratch {
   FixedVector<Point2f, cap::kMaxMatches> ref_points;
   FixedVector<Point2f, cap::kMaxMatches> cur_points;
   FixedVector<float, cap::kMaxMatches> size_ratios;
-  FixedVector<std::uint8_t, cap::kMaxMatches> inlier_mask;
+  FixedVector<std::int8_t, cap::kMaxMatches> set_label;  // consensus set of each growing match, -1 none
   FixedVector<std::uint8_t, cap::kMaxMatches> candidate_mask;
   FixedVector<std::uint8_t, cap::kMaxMatches> eligible_mask;
+  FixedVector<Point2f, cap::kMaxMatches> set_points;
   FixedVector<Point2f, cap::kMaxMatches> hull_input;
+  FixedVector<Point2f, cap::kMaxMatches + 1> hull_vertices;
   FixedVector<float, cap::kMaxPairwiseSamples> pair_ratios;
+  FixedVector<ConsensusSetStats, kMaxConsensusSets> sets;
 };
 
 // Departure ("scale from pairwise point distances"): the median over point
@@ -38,8 +63,18 @@ double pairwise_distance_scale(Span<const Point2f> ref, Span<const Point2f> cur,
 void thresholds_for_interval(const ExpansionConfig& config, double interval_s, double* size_threshold,
                              double* area_threshold);
 
+// The looming test's thresholds for a pair `interval_s` apart: Eq. 6 of
+// the set over the background's must reach *relative_area_threshold and
+// Eq. 5 *size_threshold (the paper's proportion of the linear expansion).
+// False when the test is off (relative_ttc_threshold_s <= 0).
+bool relative_thresholds_for_interval(const ExpansionConfig& config, double interval_s, double* size_threshold,
+                                      double* relative_area_threshold);
+
 // Fills the measurement fields of *out (not the frame bookkeeping nor the
-// hysteresis flag). roi_* are the ROI's size in pixels.
+// hysteresis flag); out->interval_s must be set. roi_* are the ROI's size
+// in pixels. With the consensus, every set is tested and the one that
+// passes with the largest margin is reported (when none passes, the one
+// nearest to passing, so the ratios still say how far off it was).
 void measure_expansion(const FeatureFrame& ref, const FeatureFrame& cur, Span<const FeatureMatch> matches,
                        const ExpansionConfig& config, float roi_width_px, float roi_height_px,
                        ExpansionScratch* scratch, ExpansionResult* out);

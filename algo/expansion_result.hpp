@@ -31,6 +31,16 @@ enum class ExpansionSkip : std::uint8_t {
 };
 const char* to_string(ExpansionSkip skip);
 
+// Which test of the state fired (see ExpansionConfig::ttc_threshold_s and
+// relative_ttc_threshold_s); kEq7 is the paper's fixed thresholds.
+enum class ExpansionTrigger : std::uint8_t {
+  kNone,
+  kEq7,       // ratio(mkp) and ratio(C) at their (possibly interval-scaled) thresholds
+  kClosing,   // time to contact of the set itself below ttc_threshold_s
+  kLooming,   // the set expands faster than the rest of the view (relative TTC)
+};
+const char* to_string(ExpansionTrigger trigger);
+
 struct ExpansionResult {
   std::int64_t frame_index = -1;
   std::int64_t reference_frame_index = -1;
@@ -52,12 +62,24 @@ struct ExpansionResult {
   Point2f expansion_centre;    // ROI pixels; the fixed point of the kept points' similarity
   bool centre_on_obstacle = false;
   int consensus_sets = 0;      // how many were found
+  // The reported set against the rest of the view (departure: the looming
+  // test): Eq. 6 of the largest other consensus set (0 when there is none)
+  // and the set's area expansion over it as tested (background floored at
+  // 1; with require_model_agreement the cautious reading of each).
+  double background_ratio_c = 0;
+  double relative_ratio_c = 0;
+  // How far the reported set is towards its state: min over the tests of
+  // log(measured) / log(threshold); >= 1 when the state is set.
+  double margin = 0;
+  ExpansionTrigger trigger = ExpansionTrigger::kNone;
+  int intervals_evaluated = 0; // reference pairs measured this frame (interval ladder)
   double area_threshold = 0;   // the thresholds applied to this pair
   double size_threshold = 0;
 
   bool state = false;          // Eq. (7) for this pair
   bool obstacle = false;       // after hysteresis: what the decision layer uses
   bool hover = false;          // Algorithm 3: ratios beyond 1.5 / 2.0
+  bool held = false;           // obstacle kept from a recent detection (release_frames); box and zones are that detection's
 
   PixelRect roi;               // in full-image pixels
   BoundingBox obstacle_box;    // P_l, P_r, P_u, P_d in ROI pixels (current frame)

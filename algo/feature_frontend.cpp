@@ -19,14 +19,16 @@ const char* to_string(FeatureKind kind) {
   return "?";
 }
 
-bool FeatureFrontend::init(const FeatureConfig& config, cv::MatAllocator* mat_allocator) {
+bool FeatureFrontend::init(const FeatureConfig& config, cv::MatAllocator* mat_allocator, Span<float> pyramid_storage) {
   config_ = config;
+  pyramid_storage_ = pyramid_storage;
+  grid_ = config.kind == FeatureKind::kSift && config.sift_descriptor == SiftDescriptor::kGridHistogram;
   config_.max_keypoints = std::clamp(config.max_keypoints, 8, cap::kMaxKeypointsPerFrame);
   switch (config_.kind) {
     case FeatureKind::kSift:
-      detector_ = cv::SIFT::create(config_.max_keypoints, 3, config_.sift_contrast_threshold,
+      detector_ = cv::SIFT::create(config_.max_keypoints, config_.sift_octave_layers, config_.sift_contrast_threshold,
                                    config_.sift_edge_threshold, 1.6);
-      descriptor_bytes_ = 128 * 4;
+      descriptor_bytes_ = grid_ ? kGridDescriptorBytes : 128 * 4;
       binary_ = false;
       break;
     case FeatureKind::kOrb:
@@ -47,6 +49,7 @@ bool FeatureFrontend::init(const FeatureConfig& config, cv::MatAllocator* mat_al
       break;
   }
   if (detector_.empty() || descriptor_bytes_ > cap::kMaxDescriptorBytes) return false;
+  if (grid_ && pyramid_storage_.empty()) return false;
   // Room for what detectors find before the strongest are kept.
   keypoints_.reserve(std::size_t(cap::kMaxKeypointsPerFrame) * 8);
   if (mat_allocator != nullptr) descriptors_.allocator = mat_allocator;
@@ -63,6 +66,7 @@ bool FeatureFrontend::describe(const GreyImageView& roi, FeatureFrame* out, Fore
       {out->keypoint_storage.size(), out->descriptor_storage.size() / std::size_t(descriptor_bytes_),
        std::size_t(config_.max_keypoints)});
   if (capacity == 0) return false;
+  if (grid_) return describe_grid(roi, capacity, out, observer);
   {
     ForeignCallScope scope(observer);
     const cv::Mat image = as_mat_header(roi);
@@ -88,6 +92,30 @@ bool FeatureFrontend::describe(const GreyImageView& roi, FeatureFrame* out, Fore
     const cv::KeyPoint& k = keypoints_[std::size_t(i)];
     out->keypoint_storage[std::size_t(i)] = Keypoint{k.pt.x, k.pt.y, k.size, k.response};
     std::memcpy(out->descriptor_storage.data() + std::size_t(i) * row_bytes, descriptors_.ptr(i), row_bytes);
+  }
+  out->count = n;
+  return true;
+}
+
+bool FeatureFrontend::describe_grid(const GreyImageView& roi, std::size_t capacity, FeatureFrame* out,
+                                    ForeignCallObserver* observer) {
+  {
+    ForeignCallScope scope(observer);
+    const cv::Mat image = as_mat_header(roi);
+    keypoints_.clear();
+    detector_->detect(image, keypoints_);  // SIFT keeps its strongest max_keypoints itself
+    if (keypoints_.size() > capacity) {
+      out->truncated = true;
+      cv::KeyPointsFilter::retainBest(keypoints_, static_cast<int>(capacity));
+    }
+  }
+  if (!build_box_pyramid(roi, pyramid_storage_, &pyramid_)) return false;
+  const int n = static_cast<int>(std::min(keypoints_.size(), capacity));
+  for (int i = 0; i < n; ++i) {
+    const cv::KeyPoint& k = keypoints_[std::size_t(i)];
+    out->keypoint_storage[std::size_t(i)] = Keypoint{k.pt.x, k.pt.y, k.size, k.response};
+    grid_descriptor(pyramid_, GridKeypoint{k.pt.x, k.pt.y, k.size, k.angle},
+                    out->descriptor_storage.data() + std::size_t(i) * std::size_t(descriptor_bytes_));
   }
   out->count = n;
   return true;

@@ -6,7 +6,8 @@ namespace loom::sim {
 
 const char* const kDetectorOptionNames[] = {"--paper",          "--feature",         "--interval-frames",
                                             "--interval-s",     "--ttc-threshold-s", "--ratio",
-                                            "--area-threshold", "--size-threshold"};
+                                            "--area-threshold", "--size-threshold", "--relative-ttc-threshold-s",
+                                            "--camera-fov-deg"};
 
 namespace {
 bool parse_feature(const std::string& s, FeatureKind* kind) {
@@ -41,8 +42,17 @@ bool detector_config_from_args(const CliArgs& args, ExpansionConfig* config, std
       !read_positive(args, "--ttc-threshold-s", &config->ttc_threshold_s, error) ||
       !read_positive(args, "--ratio", &ratio, error) ||
       !read_positive(args, "--area-threshold", &config->area_ratio_threshold, error) ||
-      !read_positive(args, "--size-threshold", &config->size_ratio_threshold, error))
+      !read_positive(args, "--size-threshold", &config->size_ratio_threshold, error) ||
+      !read_positive(args, "--camera-fov-deg", &config->camera_fov_diag_deg, error))
     return false;
+  if (args.has("--relative-ttc-threshold-s")) {  // 0 turns the looming test off
+    const double v = args.get_double("--relative-ttc-threshold-s", -1);
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      *error = "--relative-ttc-threshold-s needs a number >= 0 (0: off)";
+      return false;
+    }
+    config->relative_ttc_threshold_s = v;
+  }
   config->interval_frames = static_cast<int>(std::lround(frames));
   config->match_ratio = static_cast<float>(ratio);
   return true;

@@ -1,6 +1,7 @@
 // Command-line overrides of the detector's configuration, shared by the
 // host tools (--paper, --feature, --interval-frames, --interval-s,
-// --ttc-threshold-s, --ratio, --area-threshold, --size-threshold).
+// --ttc-threshold-s, --ratio, --area-threshold, --size-threshold,
+// --relative-ttc-threshold-s, --camera-fov-deg).
 #pragma once
 #include <string>
 
@@ -14,6 +15,6 @@ bool detector_config_from_args(const CliArgs& args, ExpansionConfig* config, std
 
 // The option names above, for CliArgs::first_unknown lists.
 extern const char* const kDetectorOptionNames[];
-inline constexpr int kDetectorOptionCount = 8;
+inline constexpr int kDetectorOptionCount = 10;
 
 }  // namespace loom::sim

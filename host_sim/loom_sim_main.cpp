@@ -30,7 +30,8 @@ void usage() {
       "                    --motion approach|recede|static|lateral|yaw --texture NAME --noise SIGMA --seed N]\n"
       "  loom_sim bench [--data DIR] [--frames N]\n"
       "detector options (replay, demo): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
-      "  --interval-s S --ttc-threshold-s S --ratio R --area-threshold A --size-threshold S\n"
+      "  --interval-s S --ttc-threshold-s S --relative-ttc-threshold-s S (0: off) --ratio R\n"
+      "  --area-threshold A --size-threshold S --camera-fov-deg D (diagonal field of view of the camera)\n"
       "data: --data DIR (default %s)\n",
       LOOM_DEFAULT_DATA_DIR);
 }

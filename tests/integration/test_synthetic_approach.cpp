@@ -50,7 +50,8 @@ TEST_CASE("head-on approaches are flagged within one frame of the configured TTC
       {"building", 3.0, 8.0, 1.5, 320, 240},  {"procedural", 2.0, 5.0, 0.8, 320, 240},
       {"aero1", 1.5, 5.0, 1.0, 320, 240},
   };
-  const double ttc_threshold_s = 0.8;
+  // Between two frames' true TTC (they step by 1/30 s), so "the threshold frame" is unambiguous.
+  const double ttc_threshold_s = 0.78;
   std::vector<double> all_errors;
   for (const ApproachCase& c : cases) {
     ApproachSpec spec;
@@ -65,6 +66,9 @@ TEST_CASE("head-on approaches are flagged within one frame of the configured TTC
     spec.height_px = c.height_px;
     ExpansionConfig config;
     config.ttc_threshold_s = ttc_threshold_s;
+    // The looming test (relative to the background) is a second, earlier
+    // trigger; this requirement is about the closing-TTC threshold alone.
+    config.relative_ttc_threshold_s = 0;
     const auto run = loom::test::run_scene(spec, config);
     REQUIRE(!run.empty());
     const int expected = threshold_frame(run, ttc_threshold_s);

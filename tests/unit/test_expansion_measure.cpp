@@ -174,6 +174,8 @@ TEST_CASE("an expansion whose centre lies off the obstacle is not one the camera
   }
   f.finish();
   ExpansionConfig c;
+  c.ttc_threshold_s = 0;  // the paper's fixed 1.2 / 1.7
+  c.require_centre_on_obstacle = true;
   const auto r = measure(f, c);
   CHECK_FALSE(r->centre_on_obstacle);
   CHECK_FALSE(r->state);
