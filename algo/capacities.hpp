@@ -20,6 +20,7 @@ inline constexpr int kFeatureHistoryFrames = 12;      // ring of described frame
 inline constexpr int kMaxMatches = kMaxKeypointsPerFrame;
 inline constexpr int kDetectionHistoryFrames = 8;     // hysteresis window
 inline constexpr int kMaxPairwiseSamples = 4096;      // point pairs for the pairwise scale
+inline constexpr int kMaxConsensusSets = 6;           // expansion sets peeled off per pair of frames
 
 // Firmware.
 inline constexpr int kMaxTasks = 16;

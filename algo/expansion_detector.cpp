@@ -1,6 +1,8 @@
 // Seed 000, Algorithm 1. See expansion_detector.hpp.
 #include "algo/expansion_detector.hpp"
 
+#include "algo/image_downscale.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -30,6 +32,7 @@ ExpansionConfig ExpansionConfig::paper() {
   c.confirm_window_frames = 1;
   c.confirm_min_frames = 1;
   c.release_frames = 0;
+  c.max_describe_width_px = 0;
   return c;
 }
 
@@ -65,6 +68,7 @@ std::size_t ExpansionDetector::arena_bytes_needed(const ExpansionConfig& config,
   if (uses_grid_descriptor(config)) bytes += box_pyramid_floats(width_px, height_px) * sizeof(float) + 64;
   bytes += std::size_t(cap::kMaxMatches) * (sizeof(FeatureMatch) + sizeof(float) + sizeof(std::int16_t)) + 64;
   if (paper_mode(config)) bytes += frame_storage_bytes() + std::size_t(width_px) * std::size_t(height_px) + 64;
+  bytes += std::size_t(width_px) * std::size_t(height_px) / 4 + 64;  // reduced ROI (factor >= 2 when used)
   return bytes;
 }
 
@@ -85,9 +89,18 @@ bool ExpansionDetector::init(const ExpansionConfig& config, int width_px, int he
   roi_ = diagonal_fov_roi(intrinsics_from_diagonal_fov(width_px, height_px, config_.camera_fov_diag_deg),
                           config_.roi_fov_diag_deg);
   if (roi_.width < 16 || roi_.height < 16) return false;
+  describe_factor_ = downscale_factor(roi_.width, config_.max_describe_width_px);
+  int described_w = roi_.width, described_h = roi_.height;
+  if (describe_factor_ > 1) {
+    described_w = roi_.width / describe_factor_;
+    described_h = roi_.height / describe_factor_;
+    auto* pixels = static_cast<std::uint8_t*>(arena->allocate(std::size_t(described_w) * described_h, 16));
+    if (pixels == nullptr) return false;
+    reduced_roi_ = MutableGreyImage{pixels, described_w, described_h, described_w};
+  }
   Span<float> pyramid;
   if (uses_grid_descriptor(config_)) {
-    pyramid = arena->allocate_array<float>(box_pyramid_floats(roi_.width, roi_.height));
+    pyramid = arena->allocate_array<float>(box_pyramid_floats(described_w, described_h));
     if (pyramid.empty()) return false;
   }
   if (!frontend_.init(config_.features, mat_allocator, pyramid)) return false;
@@ -176,6 +189,28 @@ void ExpansionDetector::keep_better_trial() {
   if (better) result_ = trial_;
 }
 
+void ExpansionDetector::describe_roi(const GreyImageView& roi_view, FeatureFrame* out) {
+  if (describe_factor_ <= 1) {
+    frontend_.describe(roi_view, out, observer_);
+    return;
+  }
+  MutableGreyImage reduced = reduced_roi_;
+  if (!downscale_box(roi_view, describe_factor_, &reduced)) {
+    out->count = 0;
+    return;
+  }
+  frontend_.describe(reduced.view(), out, observer_);
+  // Back to ROI pixels: reduced pixel i covers [f i, f i + f), centred at f i + (f - 1) / 2.
+  const float f = static_cast<float>(describe_factor_);
+  const float centre = 0.5f * (f - 1.0f);
+  for (int i = 0; i < out->count; ++i) {
+    Keypoint& k = out->keypoint_storage[std::size_t(i)];
+    k.x_px = k.x_px * f + centre;
+    k.y_px = k.y_px * f + centre;
+    k.size_px *= f;
+  }
+}
+
 const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, double t_s, std::int64_t frame_index) {
   result_.frame_index = frame_index;
   result_.t_s = t_s;
@@ -195,7 +230,7 @@ const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, do
   // In seconds mode the slot being overwritten may be the only one old enough; fine, it is older still.
   FeatureFrame* reference = config_.interval_s > 0.0 ? select_reference(t_s) : nullptr;
   if (reference == current) reference = nullptr;
-  frontend_.describe(roi_view, current, observer_);
+  describe_roi(roi_view, current);
   current->t_s = t_s;
   current->frame_index = frame_index;
   if (current->truncated) ++truncated_frames_;

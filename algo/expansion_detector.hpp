@@ -12,7 +12,9 @@
 //  - one-expansion-centre consensus sets, each tested for closing and for
 //    looming against the rest of the view; minimum kept points and hull;
 //  - hysteresis over frames before the obstacle flag rises, and a hold of
-//    release_frames before it falls.
+//    release_frames before it falls;
+//  - a ROI wider than max_describe_width_px is box-reduced before it is
+//    described (image_downscale.hpp), keypoints mapped back to ROI pixels.
 // Memory: everything is carved from the caller's arena at init().
 #pragma once
 #include <cstdint>
@@ -57,10 +59,14 @@ class ExpansionDetector {
   // Keeps the better of result_ and trial_ in result_.
   void keep_better_trial();
   bool update_hysteresis(bool state);
+  // Describes the ROI, reduced first when it is wider than max_describe_width_px.
+  void describe_roi(const GreyImageView& roi_view, FeatureFrame* out);
 
   ExpansionConfig config_{};
   int width_px_ = 0, height_px_ = 0;
   PixelRect roi_{};
+  int describe_factor_ = 1;          // ROI reduction before describing (1: none)
+  MutableGreyImage reduced_roi_{};   // its pixels, carved at init
   FeatureFrontend frontend_;
   ForeignCallObserver* observer_ = nullptr;
 

@@ -159,7 +159,7 @@ void peel_consensus_sets(const ExpansionConfig& config, float roi_width_px, floa
   scratch->candidate_mask.resize(n);
   for (std::size_t i = 0; i < n; ++i) scratch->eligible_mask[i] = 1;
   const int min_points = std::max(3, config.min_kept_points);
-  const int models = std::clamp(config.consensus_models, 1, kMaxConsensusSets);
+  const int models = std::clamp(config.consensus_models, 1, cap::kMaxConsensusSets);
   int remaining = static_cast<int>(n);
   for (int model = 0; model < models && remaining >= min_points; ++model) {
     const SimilarityFitResult r = fit_similarity_ransac(

@@ -19,10 +19,6 @@
 
 namespace loom {
 
-// Consensus sets examined per pair (ExpansionConfig::consensus_models is
-// clamped to it). TODO(lead): move to algo/capacities.hpp with the others.
-inline constexpr int kMaxConsensusSets = 6;
-
 // Eq. 2-6 of one consensus set, in ROI pixels.
 struct ConsensusSetStats {
   int inliers = 0;
@@ -48,7 +44,7 @@ struct ExpansionScratch {
   FixedVector<Point2f, cap::kMaxMatches> hull_input;
   FixedVector<Point2f, cap::kMaxMatches + 1> hull_vertices;
   FixedVector<float, cap::kMaxPairwiseSamples> pair_ratios;
-  FixedVector<ConsensusSetStats, kMaxConsensusSets> sets;
+  FixedVector<ConsensusSetStats, cap::kMaxConsensusSets> sets;
 };
 
 // Departure ("scale from pairwise point distances"): the median over point

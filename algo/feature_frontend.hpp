@@ -20,17 +20,20 @@ namespace loom {
 // How SIFT keypoints are described.
 enum class SiftDescriptor : std::uint8_t {
   kOpenCv,         // cv::SIFT's own (the paper)
-  kGridHistogram,  // grid_descriptor.hpp: the same layout at about a fifth of the cost
+  kGridHistogram,  // grid_descriptor.hpp: the same layout, 8-bit, at about a third of the cost
 };
 
 struct FeatureConfig {
   FeatureKind kind = FeatureKind::kSift;
   int max_keypoints = 500;             // strongest kept (<= cap::kMaxKeypointsPerFrame)
   // OpenCV default 0.04. Low-texture obstacles (a glass wall, a dark car,
-  // a walker's jacket) give few keypoints; every value from 0.01 to 0.03
-  // scores the same on the development data, 0.035 and above lose three
-  // of the six approaches. 0.02 is the middle of that range.
+  // a walker's jacket) give few keypoints: every value from 0.01 to 0.03
+  // scores the same on the development data, 0.035 loses both approaches
+  // of himax/test_2. 0.02 is the middle of that range.
   double sift_contrast_threshold = 0.02;
+  // Departure: the default describes SIFT's keypoints with the grid
+  // descriptor (the frame is then detected by OpenCV but not described by
+  // it); the score is the same with kOpenCv, the time per frame is not.
   SiftDescriptor sift_descriptor = SiftDescriptor::kGridHistogram;
   double sift_edge_threshold = 10.0;
   int sift_octave_layers = 3;          // Lowe's (and OpenCV's) 3 scales per octave

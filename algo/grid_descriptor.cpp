@@ -12,6 +12,8 @@ constexpr int kGrid = 16;               // samples per side
 constexpr int kCells = 4;               // cells per side (4 x 4 samples each)
 constexpr int kSamplesPerCell = kGrid / kCells;
 constexpr int kBins = 8;                // orientation bins per cell
+static_assert((kBins & (kBins - 1)) == 0, "bins wrap by masking");
+static_assert(kCells * kCells * kBins == kGridDescriptorBytes, "Lowe's layout");
 constexpr float kWindowPerSize = 6.0f;  // SIFT: 4 cells x 3 sigma, sigma = size / 2
 constexpr float kPi = 3.14159265358979f;
 constexpr int kMinLevelSide = 4;        // coarser levels are not built
@@ -137,16 +139,16 @@ void grid_descriptor(const BoxPyramid& pyramid, const GridKeypoint& kp, std::uin
   rd.h = pyramid.height_px[level];
   rd.scale = 1.0f / float(1 << level);
   rd.offset = 0.5f * rd.scale - 0.5f;
-  // Clamp only when the window's bounding square reaches the border.
-  const float reach = 0.5f * kGrid * (std::fabs(cu) + std::fabs(su)) + 1.0f;
-  const bool clamp = rd.w < 2 || rd.h < 2 || (kp.x_px - reach) * rd.scale + rd.offset < 0.0f ||
-                     (kp.y_px - reach) * rd.scale + rd.offset < 0.0f ||
-                     (kp.x_px + reach) * rd.scale + rd.offset > float(rd.w - 1) - 1e-3f ||
-                     (kp.y_px + reach) * rd.scale + rd.offset > float(rd.h - 1) - 1e-3f;
   if (rd.w < 2 || rd.h < 2) {  // a degenerate level: nothing to describe
     for (int k = 0; k < kGridDescriptorBytes; ++k) out[k] = 0;
     return;
   }
+  // Clamp only when the window's bounding square reaches the border.
+  const float reach = 0.5f * kGrid * (std::fabs(cu) + std::fabs(su)) + 1.0f;
+  const bool clamp = (kp.x_px - reach) * rd.scale + rd.offset < 0.0f ||
+                     (kp.y_px - reach) * rd.scale + rd.offset < 0.0f ||
+                     (kp.x_px + reach) * rd.scale + rd.offset > float(rd.w - 1) - 1e-3f ||
+                     (kp.y_px + reach) * rd.scale + rd.offset > float(rd.h - 1) - 1e-3f;
   float s[kGrid][kGrid];
   const float half = 0.5f * (kGrid - 1);
   for (int i = 0; i < kGrid; ++i) {

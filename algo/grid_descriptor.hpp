@@ -1,5 +1,5 @@
 // Departure from seed 000, section 3.1 (a named option,
-// FeatureConfig::descriptor = kGridHistogram): the keypoints are SIFT's
+// FeatureConfig::sift_descriptor = kGridHistogram): the keypoints are SIFT's
 // (position, size and orientation from OpenCV's detector, as in the
 // paper), but their descriptors are computed here, on a 16 x 16 grid of
 // box-filtered samples laid over the keypoint's window (6 x its size,
@@ -7,18 +7,18 @@
 // histograms: the layout of Lowe's descriptor (128 values, normalised,
 // clipped at 0.2, normalised again, 8-bit like OpenCV's) without its
 // Gaussian scale space.
-// Why: OpenCV builds a second pass over its pyramid and samples every pixel
-// of every window, which is half of the SIFT cost on a 188 x 142 ROI; a
-// grid read from a box-filtered pyramid (the level whose pixel matches the
-// grid step, bilinear) costs a fixed 1 k lookups a keypoint.
+// Why: OpenCV's descriptor samples every pixel of every window in its
+// Gaussian pyramid, half of the SIFT time on a 188 x 142 ROI (~20 us a
+// keypoint here); a grid read from a box-filtered pyramid (the level whose
+// pixel matches the grid step, bilinear: 1 k reads a keypoint) takes ~6 us.
 // The descriptor only has to tell apart nearby keypoints (matching is
 // gated to a radius, ratio-tested and mutual), not to find them in a
 // database.
 // Pure: the caller gives the pyramid's storage (no allocation).
 #pragma once
+#include <cstddef>
 #include <cstdint>
 
-#include "algo/features.hpp"
 #include "algo/image_view.hpp"
 #include "algo/span.hpp"
 
