@@ -212,16 +212,20 @@ void ExpansionDetector::describe_roi(const GreyImageView& roi_view, FeatureFrame
 }
 
 const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, double t_s, std::int64_t frame_index) {
+  if (!ready_ || !frame.valid() || frame.width_px != width_px_ || frame.height_px != height_px_ ||
+      !std::isfinite(t_s)) {
+    // A refused frame changes nothing, the obstacle flag included: an
+    // obstacle being held stays held (the safe side), and the decision
+    // layer's staleness check covers a run of refused frames.
+    ++bad_frames_;
+    result_.frame_index = frame_index;
+    result_.skip = ExpansionSkip::kBadFrame;
+    return result_;
+  }
   result_.frame_index = frame_index;
   result_.t_s = t_s;
   result_.roi = roi_;
   result_.state = result_.obstacle = result_.hover = result_.held = false;
-  if (!ready_ || !frame.valid() || frame.width_px != width_px_ || frame.height_px != height_px_ ||
-      !std::isfinite(t_s)) {
-    ++bad_frames_;
-    result_.skip = ExpansionSkip::kBadFrame;
-    return result_;
-  }
   const GreyImageView roi_view = frame.crop(roi_.x, roi_.y, roi_.width, roi_.height);
   const bool paper = paper_mode(config_);
 
