@@ -9,10 +9,13 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "host_sim/sequence_eval.hpp"
+#include "tests/support/emulation.hpp"
 #include "tests/support/temp_folder.hpp"
 
 namespace {
@@ -38,10 +41,16 @@ int field(const std::string& text, const char* name) {
 }  // namespace
 
 TEST_CASE("the default detector finds at least 5 of the 6 real approach events with at most 1 false alarm") {
-  const std::vector<std::string> sequences = loom::sim::dev_sequences(LOOM_DATA_DIR);
+  std::vector<std::string> sequences = loom::sim::dev_sequences(LOOM_DATA_DIR);
   if (sequences.empty()) {
     MESSAGE("skipped: no dev data under " << LOOM_DATA_DIR);
     return;
+  }
+  const bool reduced = loom::test::under_emulation();
+  if (reduced) {
+    sequences.resize(std::min<std::size_t>(sequences.size(), 2));
+    MESSAGE("under emulation: scoring " << sequences.size() << " sequences against score_events.py only; "
+                                        << "the 5-of-6 figure is checked by the host build");
   }
   const bool python = python_available();
   if (!python) MESSAGE("python3 absent: scored with the C++ copy of score_events.py only");
@@ -73,6 +82,7 @@ TEST_CASE("the default detector finds at least 5 of the 6 real approach events w
   }
   MESSAGE("dev data: " << detected << " of " << events << " events detected, " << false_alarms
                        << " false alarms over " << negatives << " negative frames");
+  if (reduced) return;
   CHECK(events == 6);
   CHECK(detected >= 5);
   CHECK(false_alarms <= 1);

@@ -12,6 +12,7 @@
 #include "hal/sim/recording_autopilot.hpp"
 #include "heap_counter.hpp"
 #include "host_sim/approach_scene.hpp"
+#include "tests/support/emulation.hpp"
 #include "tests/support/memory_camera.hpp"
 
 namespace {
@@ -56,7 +57,9 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
     MESSAGE("skipped: sanitizer build owns malloc, so heap calls cannot be counted here");
     return;
   }
-  const int w = 640, h = 480;
+  // 640x480 on the host; under qemu 320x240 keeps the same 200 frames quick.
+  const bool reduced = loom::test::under_emulation();
+  const int w = reduced ? 320 : 640, h = reduced ? 240 : 480;
   loom::sim::ApproachSpec spec;
   spec.width_px = w;
   spec.height_px = h;
