@@ -46,10 +46,10 @@ TEST_CASE("the default detector finds at least 5 of the 6 real approach events w
     MESSAGE("skipped: no dev data under " << LOOM_DATA_DIR);
     return;
   }
-  const bool reduced = loom::test::under_emulation();
+  const bool reduced = loom::test::reduced_data_run();
   if (reduced) {
     sequences.resize(std::min<std::size_t>(sequences.size(), 2));
-    MESSAGE("under emulation: scoring " << sequences.size() << " sequences against score_events.py only; "
+    MESSAGE("reduced run (qemu or sanitizers): scoring " << sequences.size() << " sequences against score_events.py only; "
                                         << "the 5-of-6 figure is checked by the host build");
   }
   const bool python = python_available();

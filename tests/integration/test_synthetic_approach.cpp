@@ -54,8 +54,8 @@ TEST_CASE("head-on approaches are flagged within one frame of the configured TTC
   // Between two frames' true TTC (they step by 1/30 s), so "the threshold frame" is unambiguous.
   const double ttc_threshold_s = 0.78;
   std::vector<double> all_errors;
-  // Under qemu two cases show the aarch64 build agrees; the host runs all five.
-  const std::size_t case_count = loom::test::under_emulation() ? 2 : sizeof cases / sizeof cases[0];
+  // A reduced run (qemu, sanitizers) takes two cases; the host release build runs all five.
+  const std::size_t case_count = loom::test::reduced_data_run() ? 2 : sizeof cases / sizeof cases[0];
   for (std::size_t ci = 0; ci < case_count; ++ci) {
     const ApproachCase& c = cases[ci];
     ApproachSpec spec;
@@ -108,7 +108,7 @@ TEST_CASE("head-on approaches are flagged within one frame of the configured TTC
 
 TEST_CASE("no obstacle is flagged for a static camera, a lateral translation, a yaw rotation or a receding obstacle") {
   const Motion motions[] = {Motion::kStatic, Motion::kLateral, Motion::kYaw, Motion::kRecede};
-  const bool reduced = loom::test::under_emulation();  // one texture per motion under qemu
+  const bool reduced = loom::test::reduced_data_run();  // one texture per motion in a reduced run
   for (Motion motion : motions) {
     for (const char* texture : {"graf1", "building"}) {
       if (reduced && std::string(texture) == "building") continue;

@@ -57,8 +57,8 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
     MESSAGE("skipped: sanitizer build owns malloc, so heap calls cannot be counted here");
     return;
   }
-  // 640x480 on the host; under qemu 320x240 keeps the same 200 frames quick.
-  const bool reduced = loom::test::under_emulation();
+  // 640x480 on the host; a reduced run (qemu) takes 320x240 for the same 200 frames.
+  const bool reduced = loom::test::reduced_data_run();
   const int w = reduced ? 320 : 640, h = reduced ? 240 : 480;
   loom::sim::ApproachSpec spec;
   spec.width_px = w;
