@@ -47,8 +47,8 @@ int first_flag(const std::vector<loom::test::FrameOutcome>& run) {
 
 TEST_CASE("head-on approaches are flagged within one frame of the configured TTC threshold, and ratio(C) is the true expansion") {
   const ApproachCase cases[] = {
-      {"graf1", 2.0, 6.0, 1.0, 640, 480},     {"board", 1.0, 4.0, 0.6, 320, 240},
-      {"building", 3.0, 8.0, 1.5, 320, 240},  {"procedural", 2.0, 5.0, 0.8, 320, 240},
+      {"board", 1.0, 4.0, 0.6, 320, 240},     {"building", 3.0, 8.0, 1.5, 320, 240},
+      {"graf1", 2.0, 6.0, 1.0, 640, 480},     {"procedural", 2.0, 5.0, 0.8, 320, 240},
       {"aero1", 1.5, 5.0, 1.0, 320, 240},
   };
   // Between two frames' true TTC (they step by 1/30 s), so "the threshold frame" is unambiguous.
