@@ -212,3 +212,33 @@ TEST_CASE("the pairwise-distance scale ignores translation and a minority of wro
                                            Span<const Point2f>(cur.data(), cur.size()), 2.0f, ratios.get());
   CHECK(s == doctest::Approx(1.25).epsilon(0.01));
 }
+
+TEST_CASE("an object expanding faster than a slowly expanding background is flagged by the looming test alone") {
+  // GIVEN a background drifting closer slowly (s = 1.02) and an object
+  // approaching fast (s = 1.3) beside the image centre, 0.1 s apart
+  FramePair f;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> ux(0.0f, 200.0f), uy(0.0f, 150.0f), u(-1.0f, 1.0f);
+  const Point2f bg_centre{100, 75}, obj_centre{150, 80};
+  for (int i = 0; i < 60; ++i) {
+    Point2f p{ux(rng), uy(rng)};
+    if (std::hypot(p.x - obj_centre.x, p.y - obj_centre.y) < 30) continue;
+    f.add(p, 6, Point2f{bg_centre.x + 1.02f * (p.x - bg_centre.x), bg_centre.y + 1.02f * (p.y - bg_centre.y)}, 6.2f);
+  }
+  for (int i = 0; i < 25; ++i) {
+    const Point2f p{obj_centre.x + 18 * u(rng), obj_centre.y + 18 * u(rng)};
+    f.add(p, 6, Point2f{obj_centre.x + 1.3f * (p.x - obj_centre.x), obj_centre.y + 1.3f * (p.y - obj_centre.y)},
+          6 * 1.3f);
+  }
+  f.finish();
+  ExpansionConfig c;  // closing test at 0.2 s: the object's own TTC (0.33 s) is above it
+  // WHEN measured with the looming test on
+  const auto r = measure(f, c, 0.1);
+  // THEN the object is the obstacle, found by looming
+  CHECK(r->state);
+  CHECK(r->trigger == ExpansionTrigger::kLooming);
+  CHECK(r->scale == doctest::Approx(1.3).epsilon(0.02));
+  // AND with the looming test off nothing fires
+  c.relative_ttc_threshold_s = 0;
+  CHECK_FALSE(measure(f, c, 0.1)->state);
+}
