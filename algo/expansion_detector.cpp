@@ -38,8 +38,10 @@ ExpansionConfig ExpansionConfig::paper() {
 
 namespace {
 
+// Judged on the interval as init() clamps it, so that sizing the arena and
+// initialising agree (an interval of 0 is clamped to 1 and may make a paper mode).
 bool paper_mode(const ExpansionConfig& c) {
-  return c.interval_frames == 1 && c.max_interval_frames <= 1 && c.interval_s <= 0 && !c.expansion_consensus &&
+  return std::clamp(c.interval_frames, 1, cap::kFeatureHistoryFrames - 1) == 1 && c.max_interval_frames <= 1 && c.interval_s <= 0 && !c.expansion_consensus &&
          c.match_gate_fraction <= 0;
 }
 
