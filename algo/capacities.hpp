@@ -48,4 +48,15 @@ inline constexpr int kMaxPathChars = 1024;
 // is refused and counted (MissionPath::refused_insertions).
 inline constexpr int kMaxMissionWaypoints = 64;
 
+// Moving obstacles (seed 001, section III; issue 4). Corners tracked by
+// Lucas-Kanade per frame, background-motion inliers, candidate (moving)
+// points after pruning, clusters (one box each) and tracks. A frame with
+// more corners keeps the strongest; more clusters than room keeps the
+// largest; a full track table refuses new tracks (counted).
+inline constexpr int kMaxFlowPoints = 800;
+inline constexpr int kMaxMovingPoints = 400;
+inline constexpr int kMaxMotionClusters = 32;
+inline constexpr int kMaxTracks = 32;
+inline constexpr int kRansacMaxIterations = 500;
+
 }  // namespace loom::cap

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "algo/park_miller.hpp"
+
 namespace loom {
 
 double Similarity2::scale() const { return std::hypot(a, b); }
@@ -22,15 +24,6 @@ bool Similarity2::fixed_point(Point2f* centre) const {
 }
 
 namespace {
-
-// Park-Miller minimal standard generator: small, pure, reproducible.
-struct Lcg {
-  std::uint32_t state;
-  std::uint32_t next() {
-    state = static_cast<std::uint32_t>((std::uint64_t(state) * 48271u) % 2147483647u);
-    return state;
-  }
-};
 
 bool model_from_two(const Point2f& p1, const Point2f& p2, const Point2f& q1, const Point2f& q2, Similarity2* m) {
   const double dpx = double(p2.x) - p1.x, dpy = double(p2.y) - p1.y;
@@ -116,7 +109,7 @@ SimilarityFitResult fit_similarity_ransac(Span<const Point2f> ref, Span<const Po
   const std::size_t n = ref.size();
   if (n < 2 || cur.size() != n || inlier_mask.size() < n) return result;
   if (!eligible.empty() && eligible.size() < n) return result;
-  Lcg rng{config.seed == 0 ? 1u : config.seed};
+  ParkMiller rng = ParkMiller::seeded(config.seed);
   const std::size_t pairs = n * (n - 1) / 2;
   const bool exhaustive = pairs <= std::size_t(config.max_iterations);
   const std::size_t iterations = exhaustive ? pairs : std::size_t(config.max_iterations);
