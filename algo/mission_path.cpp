@@ -123,10 +123,12 @@ bool MissionPath::path_segment(NedPoint* from, NedPoint* to) const {
   return true;
 }
 
-ReturnInsert MissionPath::insert_return_to_path(const NedPoint& position) {
+ReturnInsert MissionPath::insert_return_to_path(const NedPoint& position, float detour_ahead_m) {
   NedPoint from, to;
   if (!path_segment(&from, &to)) return ReturnInsert::kNoPath;
-  const ReturnPlan plan = plan_return_to_path(from, to, position, config_);
+  MissionPathConfig plan_config = config_;
+  if (detour_ahead_m > 0.0f) plan_config.detour_ahead_m = detour_ahead_m;
+  const ReturnPlan plan = plan_return_to_path(from, to, position, plan_config);
 
   // Pending detour/rejoin waypoints belong to an older plan.
   std::size_t pending = 0;

@@ -137,7 +137,10 @@ class MissionPath {
   // After an avoidance maneuver: replaces any pending detour/rejoin
   // waypoints with the plan_return_to_path() of the current segment,
   // inserted before the next mission waypoint. All or nothing.
-  ReturnInsert insert_return_to_path(const NedPoint& position);
+  // `detour_ahead_m` > 0 replaces the configured detour_ahead_m for this
+  // plan (the navigator keeps the offset until its estimate of the
+  // obstacle's far side is passed).
+  ReturnInsert insert_return_to_path(const NedPoint& position, float detour_ahead_m = 0.0f);
 
   // The tracking velocity towards the active waypoint (zero when complete).
   NedVelocity command(const NedPoint& position) const;

@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 
+#include "algo/avoidance_navigator.hpp"
 #include "algo/expansion_config.hpp"
 
 namespace loom::fw {
@@ -30,6 +31,13 @@ struct AppConfig {
   double max_detection_age_s = 0.5;
   // The decision re-sends its command at this rate even when unchanged.
   double command_refresh_hz = 2.0;
+  // Closed-loop navigation (issue 3): when enabled, decide flies the loaded
+  // mission with algo/avoidance_navigator (velocity setpoints every tick)
+  // instead of sending hover/continue commands to an autopilot that flies
+  // the mission itself. The camera geometry and the hover limits are filled
+  // in from `detector` at init.
+  bool navigation_enabled = false;
+  NavigatorConfig navigator{};
 };
 
 }  // namespace loom::fw

@@ -50,6 +50,13 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
                       observer))
     return fail("detector refused its configuration (image size, ROI or feature type)");
   detector_arena_.seal();
+  if (config_.navigation_enabled) {
+    NavigatorConfig nav = config_.navigator;
+    nav.camera = intrinsics_from_diagonal_fov(config_.width_px, config_.height_px, config_.detector.camera_fov_diag_deg);
+    nav.hover_area_per_threshold = config_.detector.hover_area_ratio / config_.detector.area_ratio_threshold;
+    nav.hover_size_per_threshold = config_.detector.hover_size_ratio / config_.detector.size_ratio_threshold;
+    navigator_ = AvoidanceNavigator(nav);
+  }
 
   // clang-format off
   const Task table[] = {
@@ -64,6 +71,16 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
   if (!check.ok()) return fail(to_string(check.error));
   pools_->seal();
   return true;
+}
+
+bool DetectionApp::load_path(const NedPoint& start, const NedPoint* waypoints, int count) {
+  return config_.navigation_enabled && navigator_.load_path(start, waypoints, count);
+}
+
+bool DetectionApp::load_hover(const NedPoint& point, double duration_s) {
+  if (!config_.navigation_enabled) return false;
+  navigator_.load_hover(point, duration_s);
+  return navigator_.phase() == NavPhase::kHoldHover;
 }
 
 TickResult DetectionApp::tick() {
@@ -108,6 +125,7 @@ void DetectionApp::detect_task(void* self) {
   const ExpansionResult& r =
       app.detector_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, f.source_id);
   app.have_pending_ = false;
+  ++app.results_made_;
   app.done_slot_ = app.pending_slot_;
   app.done_frame_ = f;
   app.have_done_ = true;
@@ -121,13 +139,20 @@ void DetectionApp::decide_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
   const double now = app.now_s();
   hal::VehicleState state;
-  if (!app.autopilot_->read_state(&state)) ++app.counters_.invalid_states;
+  if (!app.autopilot_->read_state(&state)) {
+    ++app.counters_.invalid_states;
+    state.valid = false;
+  }
 
   const ExpansionResult& r = app.detector_.last();
   // Until the first frame is processed, start-up time counts as the last
   // detection: a camera that never delivers leads to hover, not to flying blind.
   if (app.last_detection_s_ < 0) app.last_detection_s_ = now;
   const bool stale = now - app.last_detection_s_ > app.config_.max_detection_age_s;
+  if (app.config_.navigation_enabled) {
+    app.navigate(now, stale, state, state.valid);
+    return;
+  }
   hal::VehicleCommand command = hal::VehicleCommand::kContinueMission;
   if (stale) {
     command = hal::VehicleCommand::kHover;
@@ -145,6 +170,37 @@ void DetectionApp::decide_task(void* self) {
   ++app.counters_.commands_sent;
   app.last_command_ = command;
   app.last_command_s_ = now;
+}
+
+// Closed loop: one navigator step, one velocity setpoint (every tick: an
+// offboard link expects a steady stream, PX4 leaves offboard below 2 Hz).
+// Without a usable state the navigator holds (zero velocity).
+void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& state, bool state_ok) {
+  NavigatorInput in;
+  in.t_s = now;
+  in.state_valid = state_ok;
+  in.position = NedPoint{state.position_ned_m[0], state.position_ned_m[1], state.position_ned_m[2]};
+  in.velocity = NedVelocity{state.velocity_ned_mps[0], state.velocity_ned_mps[1], state.velocity_ned_mps[2]};
+  in.roll_rad = state.roll_rad;
+  in.pitch_rad = state.pitch_rad;
+  in.yaw_rad = state.yaw_rad;
+  in.perception_stale = stale;
+  in.result = &detector_.last();
+  in.new_result = results_made_ != results_seen_by_decide_;
+  results_seen_by_decide_ = results_made_;
+  if (stale) ++counters_.stale_hovers;
+  const NavigatorOutput out = navigator_.step(in);
+  hal::VelocitySetpoint setpoint;
+  setpoint.velocity_ned_mps[0] = out.velocity.velocity.vx_mps;
+  setpoint.velocity_ned_mps[1] = out.velocity.velocity.vy_mps;
+  setpoint.velocity_ned_mps[2] = out.velocity.velocity.vz_mps;
+  setpoint.yaw_rate_radps = out.velocity.yaw_rate_radps;
+  if (autopilot_->send_velocity(schedule_clock_.now_us(), setpoint)) {
+    ++counters_.setpoints_sent;
+  } else {
+    ++counters_.setpoints_refused;
+  }
+  if (sink_ != nullptr) sink_->on_navigation(schedule_clock_.now_us(), out);
 }
 
 void DetectionApp::log_task(void* self) {

@@ -37,6 +37,8 @@ struct AppCounters {
   std::uint32_t commands_sent = 0;
   std::uint32_t commands_refused = 0;  // the autopilot link refused a command
   std::uint32_t invalid_states = 0;    // no usable vehicle state (NaN, link down)
+  std::uint32_t setpoints_sent = 0;    // closed-loop navigation
+  std::uint32_t setpoints_refused = 0;
 };
 
 class DetectionApp {
@@ -51,6 +53,13 @@ class DetectionApp {
   // Returns false with a message in error() when anything is refused.
   bool init(const AppConfig& config, hal::Camera* camera, hal::Autopilot* autopilot, DetectionSink* sink,
             ForeignCallObserver* observer = nullptr);
+
+  // Closed-loop navigation (AppConfig::navigation_enabled): the mission to
+  // fly. Call after init(), before the first tick; false when refused
+  // (navigation off, too many waypoints, non-finite points).
+  bool load_path(const NedPoint& start, const NedPoint* waypoints, int count);
+  bool load_hover(const NedPoint& point, double duration_s);
+  const AvoidanceNavigator& navigator() const { return navigator_; }
 
   // One pass of the task table; the tick lasts one camera period.
   TickResult tick();
@@ -71,6 +80,7 @@ class DetectionApp {
   static void detect_task(void* self);
   static void decide_task(void* self);
   static void log_task(void* self);
+  void navigate(double now, bool stale, const hal::VehicleState& state, bool state_ok);
   bool fail(const char* message);
   double now_s() const;
 
@@ -87,6 +97,9 @@ class DetectionApp {
   PoolMatAllocator mat_allocator_;
   ByteArena detector_arena_;
   ExpansionDetector detector_;
+  AvoidanceNavigator navigator_;
+  std::uint32_t results_made_ = 0;          // detect task runs that produced a result
+  std::uint32_t results_seen_by_decide_ = 0;
 
   // The frame handed from capture to detect, and the one detect finished.
   MutableGreyImage pending_slot_{};

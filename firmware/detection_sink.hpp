@@ -3,6 +3,7 @@
 // detections.csv and the pictures. The sink sees views only and must not keep them.
 #pragma once
 
+#include "algo/avoidance_navigator.hpp"
 #include "algo/expansion_result.hpp"
 #include "hal/autopilot.hpp"
 #include "hal/camera.hpp"
@@ -15,6 +16,9 @@ class DetectionSink {
   // `frame` is the frame the result is about (still in its pool slot).
   virtual void on_frame(const hal::CameraFrame& frame, const ExpansionResult& result,
                         hal::VehicleCommand command) = 0;
+  // Closed-loop navigation: every decide step's output (setpoint, phase,
+  // events). Default: ignored.
+  virtual void on_navigation(std::int64_t /*t_us*/, const NavigatorOutput& /*output*/) {}
 };
 
 }  // namespace loom::fw

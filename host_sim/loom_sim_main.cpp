@@ -13,6 +13,10 @@
 #include "host_sim/bench.hpp"
 #include "host_sim/cli_args.hpp"
 #include "host_sim/detector_options.hpp"
+#include "host_sim/intruders_command.hpp"
+#include "host_sim/motion_eval_command.hpp"
+#include "host_sim/campaign.hpp"
+#include "host_sim/fly_command.hpp"
 #include "host_sim/replay.hpp"
 
 #ifndef LOOM_DEFAULT_DATA_DIR
@@ -29,6 +33,11 @@ void usage() {
       "  loom_sim approach --out DIR [--width PX --height PX --fps HZ --speed MPS --start M --end M\n"
       "                    --motion approach|recede|static|lateral|yaw --texture NAME --noise SIGMA --seed N]\n"
       "  loom_sim bench [--data DIR] [--frames N]\n"
+      "  loom_sim intruders --out DIR [--sequences N --frames-per-sequence K --seed S --width PX --height PX\n"
+      "                     --static]   moving-object sequences with truth boxes (default 12 x 180, 320x240)\n"
+      "  loom_sim motion-eval --recording DIR --out OUT   score OUT/tracks.csv against DIR/truth.csv\n"
+      "  loom_sim campaign --flights N --seed S --out OUT [--jobs J]\n"
+      "  loom_sim fly --scenario FILE --out OUT [--seed S] [--textures DIR] [--quiet]\n"
       "detector options (replay, demo): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
       "  --interval-s S --ttc-threshold-s S --relative-ttc-threshold-s S (0: off) --ratio R\n"
       "  --area-threshold A --size-threshold S --camera-fov-deg D (diagonal field of view of the camera)\n"
@@ -76,6 +85,10 @@ int main(int argc, char** argv) {
   if (std::strcmp(command, "") == 0) return loom::sim::run_demo(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "replay") == 0) return run_replay_command(args);
   if (std::strcmp(command, "approach") == 0) return loom::sim::run_approach_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "campaign") == 0) return loom::sim::run_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "fly") == 0) return loom::sim::run_fly_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "intruders") == 0) return loom::sim::run_intruders_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "motion-eval") == 0) return loom::sim::run_motion_eval_command(args);
   if (std::strcmp(command, "bench") == 0) {
     loom::sim::BenchOptions options;
     options.data_dir = args.get("--data", LOOM_DEFAULT_DATA_DIR);

@@ -1,0 +1,48 @@
+// See closed_loop_port.hpp.
+#include "hal/sim/closed_loop_port.hpp"
+
+namespace loom::sim {
+
+hal::CameraStatus SimCamera::next_frame(const MutableGreyImage& destination, hal::CameraFrame* out) {
+  if (out == nullptr || destination.data == nullptr || destination.width_px < source_.width_px() ||
+      destination.height_px < source_.height_px()) {
+    error_ = "destination buffer smaller than the simulated camera's frame";
+    return hal::CameraStatus::kError;
+  }
+  const MutableGreyImage frame{destination.data, source_.width_px(), source_.height_px(), destination.stride_bytes};
+  const std::int64_t t_us = clock_.now_us();
+  if (!source_.frame_at(t_us, frame)) return hal::CameraStatus::kEndOfStream;
+  out->image = GreyImageView{frame.data, frame.width_px, frame.height_px, frame.stride_bytes};
+  out->timestamp_us = t_us;
+  out->sequence = sequence_;
+  out->source_id = static_cast<std::int64_t>(sequence_) + 1;
+  out->label = -1;
+  ++sequence_;
+  error_ = "";
+  return hal::CameraStatus::kOk;
+}
+
+bool SimAutopilot::read_state(hal::VehicleState* out) {
+  link_.set_state(vehicle_.state());
+  return link_.read_state(out);
+}
+
+bool SimAutopilot::send_attitude(std::int64_t t_us, const hal::AttitudeSetpoint& setpoint) {
+  if (!link_.send_attitude(t_us, setpoint)) return false;
+  vehicle_.apply_attitude(setpoint);
+  return true;
+}
+
+bool SimAutopilot::send_velocity(std::int64_t t_us, const hal::VelocitySetpoint& setpoint) {
+  if (!link_.send_velocity(t_us, setpoint)) return false;
+  vehicle_.apply_velocity(setpoint);
+  return true;
+}
+
+bool SimAutopilot::send_command(std::int64_t t_us, hal::VehicleCommand command) {
+  if (!link_.send_command(t_us, command)) return false;
+  vehicle_.apply_command(command);
+  return true;
+}
+
+}  // namespace loom::sim
