@@ -142,9 +142,37 @@ void AvoidanceNavigator::size_sidestep(const NavigatorInput& in, const Expansion
   // Only ever further out on the latched side.
   if (side_lr != 0.0f && side_lr * target_lr > side_lr * e.target_right_m) e.target_right_m = target_lr;
   if (side_ud != 0.0f && side_ud * target_ud > side_ud * e.target_up_m) e.target_up_m = target_ud;
-  // Altitude limits: the vertical target is clamped into them.
+  // One axis only (departure): both sidesteps at once clear the obstacle
+  // no sooner than the faster one, and the other moves the vehicle where
+  // the camera does not look (a tree's crown above its trunk, the ceiling).
+  // The slower axis is dropped at the first sizing; the vertical one
+  // counts its lag (vertical_speed_time_constant of the vehicle).
+  if (e.lateral != LateralManeuver::kNone && e.vertical != VerticalManeuver::kNone) {
+    const AvoidanceConfig& a = config_.avoidance;
+    const float t_lr = std::fabs(e.target_right_m - now.right_m) / std::max(a.max_lateral_speed_mps, 1e-3f);
+    const float t_ud = std::fabs(e.target_up_m - now.up_m) / std::max(a.max_climb_rate_mps, 1e-3f) +
+                       config_.vertical_lag_s;
+    if (t_lr <= t_ud) {
+      e.vertical = VerticalManeuver::kNone;
+      e.target_up_m = 0.0f;
+    } else {
+      e.lateral = LateralManeuver::kNone;
+      e.target_right_m = 0.0f;
+    }
+  }
+  // Altitude limits. A vertical sidestep that would need to leave them
+  // cannot clear the obstacle (a wall standing on the floor "avoided"
+  // downwards): it is dropped while a lateral one exists, else clamped.
   const float origin_alt = -e.origin.z_m;
-  e.target_up_m = clampf(e.target_up_m, config_.min_altitude_m - origin_alt, config_.max_altitude_m - origin_alt);
+  const float lo = config_.min_altitude_m - origin_alt, hi = config_.max_altitude_m - origin_alt;
+  if (e.vertical != VerticalManeuver::kNone && (e.target_up_m < lo || e.target_up_m > hi)) {
+    if (e.lateral != LateralManeuver::kNone) {
+      e.vertical = VerticalManeuver::kNone;
+      e.target_up_m = 0.0f;
+    } else {
+      e.target_up_m = clampf(e.target_up_m, lo, hi);
+    }
+  }
 }
 
 void AvoidanceNavigator::on_obstacle(const NavigatorInput& in, NavigatorOutput* out) {
@@ -152,6 +180,12 @@ void AvoidanceNavigator::on_obstacle(const NavigatorInput& in, NavigatorOutput* 
   AvoidanceInput ai;
   ai.obstacle = true;
   ai.zones = r.zones;
+  const float min_lr = config_.zero_zone_fraction * static_cast<float>(r.roi.width);
+  const float min_ud = config_.zero_zone_fraction * static_cast<float>(r.roi.height);
+  if (ai.zones.left_px < min_lr) ai.zones.left_px = 0.0f;
+  if (ai.zones.right_px < min_lr) ai.zones.right_px = 0.0f;
+  if (ai.zones.up_px < min_ud) ai.zones.up_px = 0.0f;
+  if (ai.zones.down_px < min_ud) ai.zones.down_px = 0.0f;
   ai.ratio_c = r.held ? 0.0 : r.ratio_c;  // a held frame keeps avoiding on the held zones
   ai.ratio_mkp = r.held ? 0.0 : r.ratio_mkp;
   ai.hover_area_ratio = r.area_threshold * config_.hover_area_per_threshold;
@@ -195,7 +229,13 @@ void AvoidanceNavigator::on_obstacle(const NavigatorInput& in, NavigatorOutput* 
     ++counters_.hovers;
   }
   e.hover = hover_now;
-  if (!r.held) {
+  // A new range only from a measurement that can give one (a vehicle that
+  // has stopped in front of the obstacle sees no expansion to time): the
+  // last good estimate and where it was made are kept otherwise.
+  const float c = std::cos(in.yaw_rad), s = std::sin(in.yaw_rad);
+  const float closing_mps = c * in.velocity.vx_mps + s * in.velocity.vy_mps;
+  const bool measurable = r.ttc_s > 0.0 && closing_mps > config_.min_range_speed_mps;
+  if (!r.held && (measurable || e.range_m <= 0.0f)) {
     e.range_m = estimate_range_m(in, r);
     e.range_origin = in.position;
   }
@@ -234,6 +274,64 @@ VelocityCommand AvoidanceNavigator::episode_command(const NavigatorInput& in, Na
   return from_heading_frame(forward_mps, right_mps, up_mps, e.heading_rad);
 }
 
+bool AvoidanceNavigator::early_warning(const NavigatorInput& in, const ExpansionResult& r) {
+  const PinholeIntrinsics& cam = config_.camera;
+  const double roi_area = double(r.roi.width) * double(r.roi.height);
+  bool warn = config_.warning_ttc_s > 0.0 && cam.fx_px > 0.0 && r.skip == ExpansionSkip::kNone &&
+              r.kept >= config_.warning_min_points && r.ttc_s > 0.0 && r.ttc_s <= config_.warning_ttc_s &&
+              roi_area > 0.0 && r.hull_area_cur_px2 >= config_.warning_min_hull_fraction * roi_area;
+  if (warn) {
+    // The focus of expansion: the vehicle's velocity in the camera (body
+    // x forward, y right, z down; yaw then pitch, roll neglected).
+    const float c = std::cos(in.yaw_rad), s = std::sin(in.yaw_rad);
+    const float forward = c * in.velocity.vx_mps + s * in.velocity.vy_mps;
+    const float right = -s * in.velocity.vx_mps + c * in.velocity.vy_mps;
+    const float down = in.velocity.vz_mps;
+    const float cp = std::cos(in.pitch_rad), sp = std::sin(in.pitch_rad);
+    const float xb = cp * forward - sp * down;
+    warn = xb > config_.min_range_speed_mps;
+    if (warn) {
+      const float range_m = clampf(xb * static_cast<float>(r.ttc_s), config_.min_range_m, config_.max_range_m);
+      const auto fx = static_cast<float>(cam.fx_px), fy = static_cast<float>(cam.fy_px);
+      const float margin_x = fx * safety_lr_m(config_.avoidance) / range_m;
+      const float margin_y = fy * safety_ud_m(config_.avoidance) / range_m;
+      const float x0 = static_cast<float>(r.roi.x) + r.obstacle_box.min_x - margin_x;
+      const float x1 = static_cast<float>(r.roi.x) + r.obstacle_box.max_x + margin_x;
+      const float y0 = static_cast<float>(r.roi.y) + r.obstacle_box.min_y - margin_y;
+      const float y1 = static_cast<float>(r.roi.y) + r.obstacle_box.max_y + margin_y;
+      // A direction (level heading frame: forward, right, down) in the image.
+      auto in_corridor = [&](float f, float rt, float dn) {
+        const float bx = cp * f - sp * dn, bz = sp * f + cp * dn;
+        if (!(bx > 1e-3f)) return false;
+        const float u = static_cast<float>(cam.cx_px) + fx * rt / bx;
+        const float v = static_cast<float>(cam.cy_px) + fy * bz / bx;
+        return u >= x0 && u <= x1 && v >= y0 && v <= y1;
+      };
+      // Where the vehicle flies now (the focus of expansion) ...
+      warn = in_corridor(forward, right, down);
+      // ... or where the planned path will have it at the set's range (a
+      // vehicle rejoining the path flies at an angle to it).
+      NedPoint from, to;
+      if (!warn && mode_ == MissionMode::kFollowPath && path_.path_segment(&from, &to)) {
+        const float dx = to.x_m - from.x_m, dy = to.y_m - from.y_m, dz = to.z_m - from.z_m;
+        const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
+        if (len > 1e-3f) {
+          const float ux = dx / len, uy = dy / len, uz = dz / len;
+          const float px = in.position.x_m - from.x_m, py = in.position.y_m - from.y_m, pz = in.position.z_m - from.z_m;
+          const float along = px * ux + py * uy + pz * uz;
+          const float ahead = along + range_m;  // the path point range_m further on
+          const float qx = from.x_m + ux * ahead - in.position.x_m;
+          const float qy = from.y_m + uy * ahead - in.position.y_m;
+          const float qz = from.z_m + uz * ahead - in.position.z_m;
+          warn = in_corridor(c * qx + s * qy, -s * qx + c * qy, qz);
+        }
+      }
+    }
+  }
+  warning_run_ = warn ? warning_run_ + 1 : 0;
+  return warning_run_ >= config_.warning_confirm_frames;
+}
+
 bool AvoidanceNavigator::sidestep_done(const NavigatorInput& in) const {
   const Episode& e = episode_;
   if (e.backward || (e.lateral == LateralManeuver::kNone && e.vertical == VerticalManeuver::kNone)) return true;
@@ -257,7 +355,20 @@ void AvoidanceNavigator::end_episode(const NavigatorInput& in, NavigatorOutput* 
   const float flown_m = in_heading_frame(in.position, e.range_origin, e.heading_rad).forward_m;
   const float far_side_m = std::max(0.0f, e.range_m - flown_m) + config_.obstacle_depth_m;
   const float detour_m = std::max(config_.path.detour_ahead_m, far_side_m);
-  if (path_.insert_return_to_path(in.position, detour_m) == ReturnInsert::kNoRoom) {
+  // The detour keeps the sidestep's target offset, not where the vehicle
+  // happens to be when the episode ends (it may still be moving out
+  // towards the target and would otherwise be pulled back short of it).
+  const float c = std::cos(e.heading_rad), s = std::sin(e.heading_rad);
+  const float right_m = e.lateral != LateralManeuver::kNone ? e.target_right_m : 0.0f;
+  const float up_m = e.vertical != VerticalManeuver::kNone ? e.target_up_m : 0.0f;
+  const HeadingFrame now = in_heading_frame(in.position, e.origin, e.heading_rad);
+  const float keep_right = std::fabs(right_m) > std::fabs(now.right_m) ? right_m : now.right_m;
+  const float keep_up = std::fabs(up_m) > std::fabs(now.up_m) ? up_m : now.up_m;
+  NedPoint from = in.position;
+  from.x_m = e.origin.x_m + c * now.forward_m - s * keep_right;
+  from.y_m = e.origin.y_m + s * now.forward_m + c * keep_right;
+  from.z_m = e.origin.z_m - keep_up;
+  if (path_.insert_return_to_path(from, detour_m) == ReturnInsert::kNoRoom) {
     out->events |= kNavEventReturnRefused;
     ++counters_.return_refusals;
   }
@@ -289,7 +400,11 @@ NavigatorOutput AvoidanceNavigator::step(const NavigatorInput& in) {
     out.phase = phase_;
     return out;  // zero velocity: hold where we are
   }
-  if (in.new_result && in.result != nullptr && in.result->obstacle) on_obstacle(in, &out);
+  if (in.new_result && in.result != nullptr) {
+    out.early_warning = !in.result->obstacle && early_warning(in, *in.result);
+    out.obstacle_seen = in.result->obstacle || out.early_warning;
+    if (out.obstacle_seen) on_obstacle(in, &out);
+  }
   if (episode_.active) {
     const bool clear = in.t_s - episode_.last_obstacle_s > config_.clear_hold_s;
     const bool backing = episode_.backward && in.t_s < episode_.backward_until_s;

@@ -59,7 +59,7 @@ struct NavigatorConfig {
   bool clearance_from_edges = true;
   // Keypoints sit inside the object's outline; the edge estimate is pushed
   // out by this much on the chosen side.
-  float edge_margin_m = 0.15f;
+  float edge_margin_m = 0.3f;
   // Range Z = v * TTC, clamped; default_range_m when the vehicle is slower
   // than min_range_speed_mps or the detector gives no TTC.
   float default_range_m = 2.0f;
@@ -70,6 +70,14 @@ struct NavigatorConfig {
   float min_standoff_m = 0.8f;
   // The sidestep's speed: Eq. 15-16's kappa on the distance still to go,
   // capped by AvoidanceConfig::max_lateral_speed_mps / max_climb_rate_mps.
+  // A free zone narrower than this fraction of the ROI's width (left,
+  // right) or height (up, down) counts as none before Algorithm 3 sees it:
+  // keypoints stop short of an obstacle's edge, so an obstacle wider than
+  // the ROI still leaves a zone of a few pixels that is not free room.
+  float zero_zone_fraction = 0.06f;
+  // The vertical-speed loop's lag (the AR.Drone's 0.71 s, host_sim/quadrotor_model.hpp):
+  // a vertical sidestep is that much slower than its speed alone says.
+  float vertical_lag_s = 0.7f;
   // Altitude limits for vertical maneuvers and holds (above the ground).
   float min_altitude_m = 0.6f;
   float max_altitude_m = 3.0f;
@@ -86,6 +94,25 @@ struct NavigatorConfig {
   // Hover mission: position hold, v = k * error, capped.
   float hold_gain_per_s = 1.0f;
   float hold_speed_mps = 1.0f;
+  // Early warning (departure, found in closed loop): the detector's flag
+  // is "about to hit" (its closing test fires at TTC 0.2 s, DroNet's
+  // labels), which leaves a vehicle at 2 m/s 0.4 m: too late to stop in
+  // front of a wall that fills the view (no background for the looming
+  // test). The decision layer knows its own speed and braking, so it also
+  // acts on the reported set's measurement when the set covers at least
+  // warning_min_hull_fraction of the ROI, its time to contact is at most
+  // warning_ttc_s, and the vehicle flies at it: the focus of expansion
+  // (the image of the vehicle's own velocity, from the autopilot's state
+  // and the camera) lies within the set's box widened by the body's
+  // Eq. 13-14 margin at the set's range (v * TTC). That is the collision
+  // corridor, not the similarity's fixed point: a path that grazes an
+  // obstacle's edge has its focus just off the obstacle. On
+  // warning_confirm_frames consecutive results.
+  // warning_ttc_s <= 0: the detector's flag only (the paper).
+  double warning_ttc_s = 1.5;
+  double warning_min_hull_fraction = 0.05;
+  int warning_min_points = 12;
+  int warning_confirm_frames = 2;
   // The camera (for the edge geometry).
   PinholeIntrinsics camera{};
   // Algorithm 3 line 6's limits relative to the detector's Eq. 7
@@ -143,6 +170,8 @@ struct NavigatorOutput {
   float target_right_m = 0.0f;  // the sidestep's target from the episode's origin
   float target_up_m = 0.0f;
   float range_estimate_m = 0.0f;
+  bool obstacle_seen = false;   // this step's result counted as Obs (flag or early warning)
+  bool early_warning = false;   // ... through the early warning
 };
 
 struct NavigatorCounters {
@@ -198,8 +227,11 @@ class AvoidanceNavigator {
   VelocityCommand hold_command(const NedPoint& position, const NedPoint& point) const;
   void end_episode(const NavigatorInput& in, NavigatorOutput* out);
 
+  bool early_warning(const NavigatorInput& in, const ExpansionResult& r);
+
   NavigatorConfig config_;
   MissionPath path_;
+  int warning_run_ = 0;
   MissionMode mode_ = MissionMode::kFollowPath;
   bool loaded_ = false;
   NavPhase phase_ = NavPhase::kIdle;

@@ -42,13 +42,20 @@ bool waypoint_reached(const NedPoint& position, const NedPoint& waypoint, float 
          std::fabs(position.z_m - waypoint.z_m) <= mu;
 }
 
-NedVelocity tracking_velocity(const NedPoint& position, const NedPoint& waypoint, const MissionPathConfig& config) {
+NedVelocity tracking_velocity(const NedPoint& position, const NedPoint& waypoint, const MissionPathConfig& config,
+                              float pass_speed_mps) {
   const float ex = waypoint.x_m - position.x_m;
   const float ey = waypoint.y_m - position.y_m;
   const float ez = waypoint.z_m - position.z_m;
   NedVelocity v{config.tracking_gain_per_s * ex, config.tracking_gain_per_s * ey, config.tracking_gain_per_s * ez};
   const float speed = std::sqrt(v.vx_mps * v.vx_mps + v.vy_mps * v.vy_mps + v.vz_mps * v.vz_mps);
-  if (speed > config.cruise_speed_mps && speed > 0.0f) {
+  const float floor_mps = std::min(pass_speed_mps, config.cruise_speed_mps);
+  if (speed > 0.0f && speed < floor_mps) {  // an intermediate waypoint is passed, not stopped at
+    const float k = floor_mps / speed;
+    v.vx_mps *= k;
+    v.vy_mps *= k;
+    v.vz_mps *= k;
+  } else if (speed > config.cruise_speed_mps && speed > 0.0f) {
     const float k = config.cruise_speed_mps / speed;
     v.vx_mps *= k;
     v.vy_mps *= k;
@@ -153,7 +160,9 @@ ReturnInsert MissionPath::insert_return_to_path(const NedPoint& position, float 
 
 NedVelocity MissionPath::command(const NedPoint& position) const {
   const Waypoint* wp = active();
-  return wp == nullptr ? NedVelocity{} : tracking_velocity(position, wp->position, config_);
+  if (wp == nullptr) return NedVelocity{};
+  const bool last = active_ + 1 >= list_.size();
+  return tracking_velocity(position, wp->position, config_, last ? 0.0f : config_.pass_speed_mps);
 }
 
 bool MissionPath::insert_at(std::size_t index, const Waypoint* items, std::size_t count) {

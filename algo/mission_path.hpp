@@ -72,7 +72,12 @@ struct MissionPathConfig {
   // capped at the cruise speed. 2 m/s is the flights of section 5.4; the
   // gain makes the last metre a 1 s approach that settles inside mu.
   float cruise_speed_mps = 2.0f;
-  float tracking_gain_per_s = 1.0f;
+  float tracking_gain_per_s = 2.0f;
+  // Intermediate waypoints (all but the last) are flown through at no less
+  // than this speed instead of being stopped at: at 1.2 m/s the vehicle
+  // moves 4 cm per 30 Hz decision, well inside Eq. 12's 10 cm box, and a
+  // detour no longer costs a stop. 0: stop at every waypoint.
+  float pass_speed_mps = 1.2f;
 };
 
 // Float rounding allowance at the Eq. 12 boundary (0.1 mm, far below any
@@ -84,7 +89,10 @@ bool waypoint_reached(const NedPoint& position, const NedPoint& waypoint, float 
 
 // Eq. (10)-(11): the velocity that flies the vehicle towards the waypoint
 // (proportional, its norm capped at cruise_speed_mps; zero at the waypoint).
-NedVelocity tracking_velocity(const NedPoint& position, const NedPoint& waypoint, const MissionPathConfig& config);
+// pass_speed_mps > 0: the speed does not drop below it (an intermediate
+// waypoint is flown through at that speed; the goal gets 0 and is stopped at).
+NedVelocity tracking_velocity(const NedPoint& position, const NedPoint& waypoint, const MissionPathConfig& config,
+                              float pass_speed_mps = 0.0f);
 
 // The waypoints a return to the path inserts (pure geometry, for tests and
 // plots). `from`-`to` is the path segment being flown.

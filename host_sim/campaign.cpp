@@ -30,7 +30,7 @@ std::string obstacle_line(ObstacleClass c, bool indoor, bool untextured, bool fi
   if (first) {
     std::snprintf(place, sizeof place, "x=7..9");
   } else {
-    std::snprintf(place, sizeof place, "after=6..7.5");
+    std::snprintf(place, sizeof place, "after=5..6");
   }
   char look[96];
   if (untextured) {
@@ -76,61 +76,64 @@ std::string obstacle_line(ObstacleClass c, bool indoor, bool untextured, bool fi
   return line;
 }
 
-std::string header(const char* kind, const char* name, bool indoor, SeededRandom* rng) {
+std::string header(const char* kind, const char* name, bool indoor, double fps_hz, SeededRandom* rng) {
   char text[1024];
   const double noise = rng->uniform(1.0, 3.0);
   if (indoor) {
     std::snprintf(text, sizeof text,
                   "scenario %s\nname %s\nenvironment indoor\nlight gain=%.2f amplitude=0 period_s=6\n"
-                  "sensor noise_sigma=%.2f blur_samples=1 exposure_s=0.01\ncamera width=320 height=240 fps=30 fov_deg=92\n"
+                  "sensor noise_sigma=%.2f blur_samples=1 exposure_s=0.01\ncamera width=320 height=240 fps=%.0f fov_deg=92\n"
                   "room min_x=-12 max_x=70 half_width=6 ceiling=3.5\ntextures ground=aero3|aero1 wall=building|box_in_scene "
                   "ceiling=aero1|board\nspeed cruise_mps=2\n",
-                  kind, name, rng->uniform(0.85, 1.15), noise);
+                  kind, name, rng->uniform(0.85, 1.15), noise, fps_hz);
   } else {
     std::snprintf(text, sizeof text,
                   "scenario %s\nname %s\nenvironment outdoor\nlight gain=%.2f amplitude=%.2f period_s=%.1f\n"
-                  "sensor noise_sigma=%.2f blur_samples=1 exposure_s=0.01\ncamera width=320 height=240 fps=30 fov_deg=92\n"
+                  "sensor noise_sigma=%.2f blur_samples=1 exposure_s=0.01\ncamera width=320 height=240 fps=%.0f fov_deg=92\n"
                   "room min_x=-12 max_x=90 half_width=20 ceiling=30\ntextures ground=aero3|aero1 wall=building\n"
                   "speed cruise_mps=2\n",
-                  kind, name, rng->uniform(0.8, 1.2), rng->uniform(0.1, 0.3), rng->uniform(3.0, 8.0), noise);
+                  kind, name, rng->uniform(0.8, 1.2), rng->uniform(0.1, 0.3), rng->uniform(3.0, 8.0), noise, fps_hz);
   }
   return text;
 }
 
-constexpr int kObstaclesPerStraightFlight = 6;
-constexpr double kUntexturedShare = 0.15;  // of walls and pillars
+constexpr int kObstaclesPerStraightFlight = 3;
+constexpr double kUntexturedShare = 0.1;  // of walls and pillars
+// The campaign's camera rate. 30 Hz (the AR.Drone's) renders twice the
+// frames: 1000 obstacles then take about 25 minutes on the 2-core
+// machine; at 15 Hz they fit the 15-minute budget. `--fps 30` runs it at 30.
+constexpr double kCampaignCameraRate_hz = 15.0;
 
 }  // namespace
 
-std::string campaign_flight_text(int index, std::uint32_t seed) {
+std::string campaign_flight_text(int index, std::uint32_t seed, double fps_hz) {
   SeededRandom rng(mix_seed(seed, std::uint64_t(index) + 1));
   const bool indoor = index % 2 == 0;
   const bool hover = index % 4 == 3;
   char name[64];
   std::snprintf(name, sizeof name, "campaign_%04d_%s_%s", index, hover ? "hover" : "straight", indoor ? "indoor" : "outdoor");
-  std::string text = header(hover ? "hover" : "straight", name, indoor, &rng);
+  std::string text = header(hover ? "hover" : "straight", name, indoor, fps_hz, &rng);
   const ObstacleClass indoor_classes[] = {ObstacleClass::kPeople, ObstacleClass::kObstacle, ObstacleClass::kPillar,
                                           ObstacleClass::kWall, ObstacleClass::kHanging};
   const ObstacleClass outdoor_classes[] = {ObstacleClass::kPeople, ObstacleClass::kObstacle, ObstacleClass::kTree,
                                            ObstacleClass::kWall, ObstacleClass::kHanging};
   if (hover) {
-    // Walkers (people) or pushed obstacles come at the hovering vehicle one after another.
-    text += "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=0 y=0 altitude=1.5\nhold_s 14\ntimeout_s 20\n";
-    const int walkers = 2;
-    for (int k = 0; k < walkers; ++k) {
-      const bool person = rng.uniform01() < 0.6;
-      char line[512];
-      std::snprintf(line, sizeof line,
-                    "obstacle class=%s shape=%s x=%.2f y=-0.25..0.25 %s vx=-1.0..-1.5 start_s=%.2f "
-                    "texture=%s\n",
-                    person ? "people" : "obstacle", person ? "panel" : "box", rng.uniform(6.0, 8.0),
-                    person ? "depth=0.1 width=0.45..0.6 height=1.6..1.9" : "length=0.4..0.6 width=0.5..0.9 height=1.0..1.6",
-                    1.0 + 6.5 * k, kObstacleTextures);
-      text += line;
-    }
+    // Section 5.2: a walker (or a pushed obstacle) comes at the hovering
+    // vehicle and would walk through where it hovers (then stands): it
+    // must back away. One per flight, starting 6-8 m ahead.
+    text += "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=0 y=0 altitude=1.5\nhold_s 11\ntimeout_s 16\n";
+    const bool person = rng.uniform01() < 0.6;
+    const double x0 = rng.uniform(6.0, 8.0), speed = rng.uniform(1.0, 1.5);
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "obstacle class=%s shape=%s x=%.2f y=-0.25..0.25 %s vx=%.3f start_s=1.0 duration_s=%.2f texture=%s\n",
+                  person ? "people" : "obstacle", person ? "panel" : "box", x0,
+                  person ? "depth=0.1 width=0.45..0.6 height=1.6..1.9" : "length=0.4..0.6 width=0.5..0.9 height=1.0..1.6",
+                  -speed, (x0 + 1.0) / speed, kObstacleTextures);
+    text += line;
     return text;
   }
-  double length_m = 9.0 + 7.5 * (kObstaclesPerStraightFlight - 1) + 5.0;
+  double length_m = 9.0 + 5.5 * (kObstaclesPerStraightFlight - 1) + 4.0;
   char path[160];
   std::snprintf(path, sizeof path, "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=%.1f y=0 altitude=1.5\ntimeout_s %.0f\n",
                 length_m, length_m / 2.0 * 2.2 + 10.0);
@@ -171,8 +174,13 @@ int run_campaign_command(const CliArgs& args, const std::string& default_data_di
     return 2;
   }
   const auto seed = static_cast<std::uint32_t>(seed_value);
+  const double fps_hz = args.get_double("--fps", kCampaignCameraRate_hz);
+  if (!(fps_hz >= 5.0 && fps_hz <= 60.0)) {
+    std::fprintf(stderr, "loom_sim campaign: --fps needs 5..60\n");
+    return 2;
+  }
   if (args.has("--print-flight")) {  // the scenario text of one flight, for `loom_sim fly`
-    std::fputs(campaign_flight_text(static_cast<int>(args.get_double("--print-flight", 0)), seed).c_str(), stdout);
+    std::fputs(campaign_flight_text(static_cast<int>(args.get_double("--print-flight", 0)), seed, fps_hz).c_str(), stdout);
     return 0;
   }
   mkdir_p(out_dir);
@@ -193,7 +201,7 @@ int run_campaign_command(const CliArgs& args, const std::string& default_data_di
   auto worker = [&]() {
     for (int i = next.fetch_add(1); i < flights; i = next.fetch_add(1)) {
       FlightRecord& rec = records[std::size_t(i)];
-      const std::string text = campaign_flight_text(i, seed);
+      const std::string text = campaign_flight_text(i, seed, fps_hz);
       if (!parse_scenario(text, seed + std::uint32_t(i), &rec.scenario, &rec.error)) continue;
       rec.ok = fly_scenario(rec.scenario, options, &rec.result, &rec.error);
       if (i >= 12) rec.result.samples.clear();  // keep the trajectories of the plotted flights only

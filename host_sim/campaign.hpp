@@ -26,7 +26,7 @@
 namespace loom::sim {
 
 // The scenario text of flight `index` of a campaign seeded `seed`.
-std::string campaign_flight_text(int index, std::uint32_t seed);
+std::string campaign_flight_text(int index, std::uint32_t seed, double fps_hz);
 
 int run_campaign_command(const CliArgs& args, const std::string& default_data_dir);
 

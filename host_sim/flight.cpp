@@ -241,7 +241,8 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
 
     // Truth: credit a flag to the nearest object in the ROI.
     const ExpansionResult& r = app.detector().last();
-    const bool flag = r.obstacle && r.frame_index == std::int64_t(tick) + 1;
+    // The module's Obs this tick: the detector's flag or the navigator's early warning.
+    const bool flag = r.frame_index == std::int64_t(tick) + 1 && (r.obstacle || sink.last.obstacle_seen);
     if (flag) ++result->obstacle_frames;
     int nearest = -1;
     double nearest_m = options.detection_range_m;
@@ -293,6 +294,15 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
       sample.yaw_rad = s.yaw_rad;
       sample.phase = nav.phase;
       sample.obstacle = flag;
+      sample.nearest_object = nearest;
+      sample.nearest_distance_m = nearest >= 0 ? nearest_m : -1.0;
+      sample.keypoints = r.keypoints;
+      sample.kept = r.kept;
+      sample.ttc_s = r.ttc_s;
+      sample.margin = r.margin;
+      sample.ratio_c = r.ratio_c;
+      sample.relative_ratio_c = r.relative_ratio_c;
+      sample.trigger = r.trigger;
       result->samples.push_back(sample);
     }
     result->duration_s = t;

@@ -51,6 +51,12 @@ struct FlightSample {
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
   NavPhase phase = NavPhase::kIdle;
   bool obstacle = false;  // the detector's flag this tick
+  // Truth and the detector's view this tick (for frames.csv and tuning).
+  int nearest_object = -1;          // nearest object in the ROI within detection_range_m
+  double nearest_distance_m = -1.0;
+  int keypoints = 0, kept = 0;
+  double ttc_s = -1.0, margin = 0.0, ratio_c = 0.0, relative_ratio_c = 0.0;
+  ExpansionTrigger trigger = ExpansionTrigger::kNone;
 };
 
 struct ObstacleOutcome {

@@ -29,11 +29,15 @@ bool write_flight_records(const std::string& out_dir, const Scenario& scenario, 
     *error = "cannot write " + out_dir + "/trajectory.csv";
     return false;
   }
-  std::fprintf(csv, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad,phase,obstacle\n");
+  std::fprintf(csv,
+               "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad,phase,obstacle,nearest_object,"
+               "nearest_distance_m,keypoints,kept,ttc_s,margin,ratio_c,relative_ratio_c,trigger\n");
   for (const FlightSample& s : result.samples)
-    std::fprintf(csv, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%s,%d\n", s.t_s, s.position_ned_m[0],
-                 s.position_ned_m[1], s.position_ned_m[2], s.velocity_ned_mps[0], s.velocity_ned_mps[1],
-                 s.velocity_ned_mps[2], s.roll_rad, s.pitch_rad, s.yaw_rad, to_string(s.phase), s.obstacle ? 1 : 0);
+    std::fprintf(csv, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%s,%d,%d,%.3f,%d,%d,%.3f,%.3f,%.4f,%.4f,%s\n",
+                 s.t_s, s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2], s.velocity_ned_mps[0],
+                 s.velocity_ned_mps[1], s.velocity_ned_mps[2], s.roll_rad, s.pitch_rad, s.yaw_rad, to_string(s.phase),
+                 s.obstacle ? 1 : 0, s.nearest_object, s.nearest_distance_m, s.keypoints, s.kept, s.ttc_s, s.margin,
+                 s.ratio_c, s.relative_ratio_c, to_string(s.trigger));
   const bool csv_ok = std::fclose(csv) == 0;
 
   std::FILE* log = std::fopen((out_dir + "/events.log").c_str(), "w");

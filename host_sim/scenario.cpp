@@ -351,7 +351,8 @@ bool read_obstacle(LineFields& f, ParseState* st) {
 
   const Limits speed = between(-kMaxSpeed_mps, kMaxSpeed_mps);
   if (!f.real("vx", &o.velocity_mps.x, speed) || !f.real("vy", &o.velocity_mps.y, speed) ||
-      !f.real("vz", &o.velocity_mps.z, speed) || !f.real("start_s", &o.motion_start_s, non_negative()))
+      !f.real("vz", &o.velocity_mps.z, speed) || !f.real("start_s", &o.motion_start_s, non_negative()) ||
+      !f.real("duration_s", &o.motion_duration_s, non_negative()))
     return false;
 
   bool in_path = true;
@@ -573,7 +574,8 @@ bool same(const SceneObject& a, const SceneObject& b) {
   return a.shape == b.shape && a.obstacle_class == b.obstacle_class && a.x_m == b.x_m && a.y_m == b.y_m &&
          a.bottom_m == b.bottom_m && same(a.size_m, b.size_m) && a.crown_diameter_m == b.crown_diameter_m &&
          a.crown_height_m == b.crown_height_m && same(a.velocity_mps, b.velocity_mps) &&
-         a.motion_start_s == b.motion_start_s && a.texture_name == b.texture_name &&
+         a.motion_start_s == b.motion_start_s && a.motion_duration_s == b.motion_duration_s &&
+         a.texture_name == b.texture_name &&
          a.texels_per_m == b.texels_per_m && a.untextured == b.untextured && a.flat_grey == b.flat_grey;
 }
 bool same(const Environment& a, const Environment& b) {
@@ -731,7 +733,7 @@ std::string describe(const Scenario& s) {
       o += " crown_diameter=" + n(b.crown_diameter_m) + " crown_height=" + n(b.crown_height_m);
     if (b.velocity_mps.x != 0.0 || b.velocity_mps.y != 0.0 || b.velocity_mps.z != 0.0 || b.motion_start_s != 0.0)
       o += " vx=" + n(b.velocity_mps.x) + " vy=" + n(b.velocity_mps.y) + " vz=" + n(b.velocity_mps.z) +
-           " start_s=" + n(b.motion_start_s);
+           " start_s=" + n(b.motion_start_s) + " duration_s=" + n(b.motion_duration_s);
     o += " texture=" + b.texture_name + " texels_per_m=" + n(b.texels_per_m) +
          " untextured=" + (b.untextured ? "1" : "0") + " grey=" + std::to_string(b.flat_grey) +
          " in_path=" + (is_test_obstacle(s, i) ? "1" : "0") + "\n";

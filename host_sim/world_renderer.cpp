@@ -96,6 +96,7 @@ struct WorldRenderer::Frame {
   WorldVec down;     // camera y
   double inv_focal = 0.0;
   int visible_count = 0;
+  PlaneMap environment[kIdSky];  // by surface id (floor .. backdrop)
 };
 
 double WorldRenderer::light_gain_at(double t_s) const {
@@ -166,7 +167,6 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
   textures_.clear();
   texture_keys_.clear();
   part_looks_.clear();
-  parts_per_object_.clear();
 
   const auto surface = [&](const std::string& name, double texels_per_m, SurfaceLook* look) {
     look->texture = texture_index(name, name, false, 0, error);
@@ -177,11 +177,39 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
     look->v_per_m = texels_per_m / t.height_px();
     return true;
   };
-  if (!surface(e.ground_texture, e.ground_texels_per_m, &floor_) ||
-      !surface(e.wall_texture, e.wall_texels_per_m, &walls_) ||
-      !surface(e.ceiling_texture, e.ground_texels_per_m, &ceiling_)) {
+  SurfaceLook floor, ceiling, walls;
+  if (!surface(e.ground_texture, e.ground_texels_per_m, &floor) ||
+      !surface(e.wall_texture, e.wall_texels_per_m, &walls) ||
+      !surface(e.ceiling_texture, e.ground_texels_per_m, &ceiling)) {
     return false;
   }
+  // Floor and ceiling tiled in x (u) and y (v); walls tiled horizontally
+  // (u to the right as seen from inside) with the texture's top at the
+  // ceiling; the backdrop centred on the mission axis with its bottom on
+  // the ground.
+  const auto plane = [&](std::uint16_t id, const SurfaceLook& look, int axis, double plane_m, int u_axis, double u0,
+                         double cu, int v_axis, double v0, double cv) {
+    PlaneMap& m = environment_maps_[id];
+    m = PlaneMap{};
+    m.texture = look.texture;
+    m.texels_per_m = look.texels_per_m;
+    m.axis = axis;
+    m.plane_m = plane_m;
+    m.u_axis = u_axis;
+    m.u0 = u0;
+    m.cu = cu;
+    m.v_axis = v_axis;
+    m.v0 = v0;
+    m.cv = cv;
+  };
+  const double wall_v0 = e.ceiling_m * walls.v_per_m;
+  plane(kIdFloor, floor, 2, 0.0, 0, 0.0, floor.u_per_m, 1, 0.0, floor.v_per_m);
+  plane(kIdCeiling, ceiling, 2, -e.ceiling_m, 0, 0.0, ceiling.u_per_m, 1, 0.0, ceiling.v_per_m);
+  plane(kIdWallMinX, walls, 0, e.room_min_x_m, 1, 0.0, -walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdWallMaxX, walls, 0, e.room_max_x_m, 1, 0.0, walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdWallMinY, walls, 1, -e.room_half_width_m, 0, 0.0, walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdWallMaxY, walls, 1, e.room_half_width_m, 0, 0.0, -walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdBackdrop, walls, 0, e.room_max_x_m, 1, 0.5, walls.u_per_m, 2, 1.0, walls.v_per_m);
 
   for (std::size_t i = 0; i < world_.objects.size(); ++i) {
     const SceneObject& object = world_.objects[i];
@@ -195,7 +223,6 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
     const Texture& t = textures_[static_cast<std::size_t>(texture)];
     ObjectPart parts[kMaxObjectParts];
     const int n = object_parts(object, 0.0, parts);
-    parts_per_object_.push_back(n);
     for (int p = 0; p < n; ++p) {
       const WorldBox& b = parts[p].box;
       const double sx = b.max.x - b.min.x, sy = b.max.y - b.min.y, sz = b.max.z - b.min.z;
@@ -213,8 +240,7 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
           texels_per_m = cover_texels_per_m(t, sx, sy);
         }
       }
-      PartLook look;
-      look.object = static_cast<int>(i);
+      SurfaceLook look;
       look.texture = texture;
       look.texels_per_m = texels_per_m;
       look.u_per_m = texels_per_m / t.width_px();
@@ -233,9 +259,12 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
   const std::size_t parts = part_looks_.size();
   const std::size_t pixels = static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px);
   frame_parts_.assign(parts, ObjectPart{});
+  face_maps_.assign(parts * 6, PlaneMap{});
   rects_.assign(parts, ScreenRect{});
   visible_.assign(parts, 0);
   active_.assign(parts, 0);
+  segment_parts_.assign(parts, 0);
+  boundaries_.assign(2 * parts + 2, 0);
   ids_.assign(pixels, 0);
   row_t_.assign(static_cast<std::size_t>(width_px), 0.0);
   radiance_.assign(pixels, 0.0f);
@@ -252,6 +281,10 @@ void WorldRenderer::setup_frame(double t_s, const CameraPose& pose, Frame* frame
   frame->origin = pose.position_ned_m;
   camera_axes(pose, &frame->forward, &frame->right, &frame->down);
   frame->inv_focal = 1.0 / camera_.focal_px;
+  for (int id = kIdFloor; id < kIdSky; ++id) {
+    frame->environment[id] = environment_maps_[id];
+    prepare_plane(*frame, environment_maps_[id].plane_m, &frame->environment[id]);
+  }
   std::size_t part = 0;
   int visible = 0;
   for (std::size_t i = 0; i < world_.objects.size(); ++i) {
@@ -259,6 +292,29 @@ void WorldRenderer::setup_frame(double t_s, const CameraPose& pose, Frame* frame
     const int n = object_parts(world_.objects[i], t_s, parts);
     for (int p = 0; p < n; ++p, ++part) {
       frame_parts_[part] = parts[p];
+      const SurfaceLook& look = part_looks_[part];
+      const WorldVec mid = box_centre(parts[p].box);
+      const double centre[3] = {mid.x, mid.y, mid.z};
+      const double lo[3] = {parts[p].box.min.x, parts[p].box.min.y, parts[p].box.min.z};
+      const double hi[3] = {parts[p].box.max.x, parts[p].box.max.y, parts[p].box.max.z};
+      for (int face = 0; face < 6; ++face) {
+        // Box face: the two other axes, u horizontal (y, or x on the y
+        // faces) and v down (z, or y on the top and bottom), about the
+        // face's centre.
+        PlaneMap& m = face_maps_[part * 6 + static_cast<std::size_t>(face)];
+        m.texture = look.texture;
+        m.texels_per_m = look.texels_per_m;
+        m.axis = face / 2;
+        m.plane_m = (face % 2) != 0 ? hi[m.axis] : lo[m.axis];
+        m.u_axis = m.axis == 0 ? 1 : 0;
+        m.v_axis = m.axis == 2 ? 1 : 2;
+        m.cu = look.u_per_m;
+        m.cv = look.v_per_m;
+        m.u0 = 0.5 - centre[m.u_axis] * m.cu;
+        m.v0 = 0.5 - centre[m.v_axis] * m.cv;
+        m.shading = face_shading(face_normal(face));
+        prepare_plane(*frame, m.plane_m, &m);
+      }
       const WorldBox& b = parts[p].box;
       double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
       int behind = 0;
@@ -296,12 +352,12 @@ void WorldRenderer::setup_frame(double t_s, const CameraPose& pose, Frame* frame
   frame->visible_count = visible;
 }
 
-// Nearest surface along d: the environment, then every candidate part whose
-// rectangle holds pixel (x, y). Divisions are the costly part of a ray here
+// Nearest surface along d: the environment, then the candidate parts.
+// Divisions are the costly part of a ray here
 // (on this machine's cores most of trace's time), so the room's three exit
 // planes are compared by cross-multiplying and only the nearest is divided,
 // and 1 / d is computed only when a part's rectangle holds the pixel.
-WorldRenderer::Hit WorldRenderer::trace(const Frame& frame, const WorldVec& d, int x, int y, const int* candidates,
+WorldRenderer::Hit WorldRenderer::trace(const Frame& frame, const WorldVec& d, const int* candidates,
                                         int candidate_count) const {
   const WorldVec& o = frame.origin;
   const Environment& e = world_.environment;
@@ -333,8 +389,6 @@ WorldRenderer::Hit WorldRenderer::trace(const Frame& frame, const WorldVec& d, i
   bool have_inv = false;
   for (int i = 0; i < candidate_count; ++i) {
     const int part = candidates[i];
-    const ScreenRect& r = rects_[static_cast<std::size_t>(part)];
-    if (x < r.x0 || x > r.x1 || y < r.y0 || y > r.y1) continue;
     if (!have_inv) {
       inv = WorldVec{1.0 / d.x, 1.0 / d.y, 1.0 / d.z};
       have_inv = true;
@@ -348,100 +402,80 @@ WorldRenderer::Hit WorldRenderer::trace(const Frame& frame, const WorldVec& d, i
   return hit;
 }
 
-// Metres of surface one pixel spans at a hit t along d on a surface of
-// normal n: the longer of the hit point's steps for one column and one row,
-// dP/di = (t / f) (right - d (n.right) / (n.d)), likewise down for rows.
-// n_right, n_down and inv_nd are those dot products (axis-aligned faces
-// pass components, so no dot product is spent on zeros). Float sqrt: the
-// result only picks a mip level.
+// Metres of surface one pixel spans at a hit t along the pixel's ray
+// d = forward + u right + v down, on a surface of normal n: the longer of
+// the hit point's steps for one column and one row,
+//   dP/di = (t / f) (right - d s),  s = (n.right) / (n.d),  likewise down and q,
+// whose squared lengths are 1 - 2 u s + |d|^2 s^2 (right is a unit vector
+// with right.d = u, |d|^2 = 1 + u^2 + v^2). Float sqrt: the result only
+// picks a mip level.
 namespace {
-double footprint_m(double t, const WorldVec& d, double n_right, double n_down, double inv_nd,
-                   const WorldVec& right, const WorldVec& down, double inv_focal) {
-  const double sr = n_right * inv_nd;
-  const double sd = n_down * inv_nd;
-  const double ax = right.x - d.x * sr, ay = right.y - d.y * sr, az = right.z - d.z * sr;
-  const double bx = down.x - d.x * sd, by = down.y - d.y * sd, bz = down.z - d.z * sd;
-  const double longest2 = std::max(ax * ax + ay * ay + az * az, bx * bx + by * by + bz * bz);
-  return std::fabs(t) * inv_focal * static_cast<double>(std::sqrt(static_cast<float>(longest2)));
+inline double footprint_m(double t, double u, double v, double s, double q, double inv_focal) {
+  const double dd = 1.0 + u * u + v * v;
+  const double longest2 = std::max(1.0 - 2.0 * u * s + dd * s * s, 1.0 - 2.0 * v * q + dd * q * q);
+  return std::fabs(t) * inv_focal * static_cast<double>(std::sqrt(static_cast<float>(std::max(longest2, 0.0))));
 }
 
-// The same for the plane `axis` = plane_m (0 x, 1 y, 2 z) hit at t from
-// `origin`: t = (plane - origin) / d, so 1 / d = t / (plane - origin), a
-// multiply where the division would cost more than the rest together.
-double axis_footprint_m(double t, const WorldVec& origin, const WorldVec& d, int axis, double plane_m,
-                        const WorldVec& right, const WorldVec& down, double inv_focal) {
-  const double gap_m = plane_m - component(origin, axis);
-  const double inv_d = std::fabs(gap_m) > 1e-6 ? t / gap_m : 1.0 / nonzero(component(d, axis));
-  return footprint_m(t, d, component(right, axis), component(down, axis), inv_d, right, down, inv_focal);
-}
 }  // namespace
 
-float WorldRenderer::shade(const Frame& frame, const Hit& hit, const WorldVec& d) const {
+// The per-frame factors of a plane's footprint (footprint_m's s and q over
+// t): right_k / gap and down_k / gap, gap = plane - camera along the axis.
+void WorldRenderer::prepare_plane(const Frame& frame, double plane_m, PlaneMap* map) {
+  const double origin[3] = {frame.origin.x, frame.origin.y, frame.origin.z};
+  const double right[3] = {frame.right.x, frame.right.y, frame.right.z};
+  const double down[3] = {frame.down.x, frame.down.y, frame.down.z};
+  const double gap_m = plane_m - origin[map->axis];
+  map->gap_ok = std::fabs(gap_m) > 1e-6;
+  map->s_right = map->gap_ok ? right[map->axis] / gap_m : right[map->axis];
+  map->s_down = map->gap_ok ? down[map->axis] / gap_m : down[map->axis];
+}
+
+float WorldRenderer::shade_plane(const Frame& frame, const PlaneMap& map, double t, double u_ray, double v_ray) const {
+  const WorldVec d = pixel_ray(frame, u_ray, v_ray);
+  const double p[3] = {frame.origin.x + t * d.x, frame.origin.y + t * d.y, frame.origin.z + t * d.z};
+  const double u = map.u0 + p[map.u_axis] * map.cu;
+  const double v = map.v0 + p[map.v_axis] * map.cv;
+  double s = t * map.s_right;
+  double q = t * map.s_down;
+  if (!map.gap_ok) {  // the camera on the plane: only grazing rays, divide
+    const double d_axis[3] = {d.x, d.y, d.z};
+    const double inv_d = 1.0 / nonzero(d_axis[map.axis]);
+    s = map.s_right * inv_d;
+    q = map.s_down * inv_d;
+  }
+  const double footprint = footprint_m(t, u_ray, v_ray, s, q, frame.inv_focal);
+  const float texel = textures_[static_cast<std::size_t>(map.texture)].sample(u, v, footprint * map.texels_per_m,
+                                                                                TextureWrap::kMirror);
+  return static_cast<float>(texel * map.shading);
+}
+
+float WorldRenderer::shade(const Frame& frame, const Hit& hit, double u_ray, double v_ray) const {
   if (hit.id == kIdNothing) return kNothingGrey;
+  if (hit.id < kIdSky) return shade_plane(frame, frame.environment[hit.id], hit.t, u_ray, v_ray);
+  const WorldVec d = pixel_ray(frame, u_ray, v_ray);
   if (hit.id == kIdSky) {
     const double elevation = std::clamp(-d.z / std::sqrt(dot(d, d)), 0.0, 1.0);
     return static_cast<float>(kSkyHorizonGrey - kSkyZenithDrop * elevation);
   }
-  const WorldVec p = frame.origin + d * hit.t;
-  const Environment& e = world_.environment;
-  if (hit.id < kFirstPartId) {
-    const SurfaceLook* look = &walls_;
-    int axis = 0;  // of the surface's normal
-    double plane_m = e.room_max_x_m;
-    double u = 0.0, v = 0.0;
-    const double wall_v = (p.z + e.ceiling_m) * walls_.v_per_m;  // walls: texture top at the ceiling
-    switch (hit.id) {
-      case kIdFloor: look = &floor_; axis = 2; plane_m = 0.0; u = p.x * look->u_per_m; v = p.y * look->v_per_m; break;
-      case kIdCeiling:
-        look = &ceiling_;
-        axis = 2;
-        plane_m = -e.ceiling_m;
-        u = p.x * look->u_per_m;
-        v = p.y * look->v_per_m;
-        break;
-      case kIdWallMinX: plane_m = e.room_min_x_m; u = -p.y * walls_.u_per_m; v = wall_v; break;
-      case kIdWallMaxX: u = p.y * walls_.u_per_m; v = wall_v; break;
-      case kIdWallMinY: axis = 1; plane_m = -e.room_half_width_m; u = p.x * walls_.u_per_m; v = wall_v; break;
-      case kIdWallMaxY: axis = 1; plane_m = e.room_half_width_m; u = -p.x * walls_.u_per_m; v = wall_v; break;
-      default:  // the backdrop: texture bottom on the ground, centred on the mission axis
-        u = 0.5 + p.y * walls_.u_per_m;
-        v = 1.0 + p.z * walls_.v_per_m;
-        break;
-    }
-    const double footprint =
-        axis_footprint_m(hit.t, frame.origin, d, axis, plane_m, frame.right, frame.down, frame.inv_focal);
-    return textures_[static_cast<std::size_t>(look->texture)].sample(u, v, footprint * look->texels_per_m,
-                                                                      TextureWrap::kMirror);
-  }
   const int part = (hit.id - kFirstPartId) / kIdsPerPart;
   const int face = (hit.id - kFirstPartId) % kIdsPerPart;
-  const WorldBox& box = frame_parts_[static_cast<std::size_t>(part)].box;
-  const PartLook& look = part_looks_[static_cast<std::size_t>(part)];
-  const WorldVec c = box_centre(box);
-  WorldVec n;
-  double u = 0.0, v = 0.0;
-  double footprint = 0.0;
-  if (face == kFaceCylinderSide) {
-    // By angle round the axis (arc length from the side facing -x, + to
-    // the right as seen from there; the seam is at the back) and height.
-    const double radius_m = 0.5 * (box.max.x - box.min.x);
-    n = WorldVec{(p.x - c.x) / radius_m, (p.y - c.y) / radius_m, 0.0};
-    u = 0.5 + std::atan2(n.y, -n.x) * radius_m * look.u_per_m;
-    v = 0.5 + (p.z - c.z) * look.v_per_m;
-    footprint = footprint_m(hit.t, d, dot(n, frame.right), dot(n, frame.down), 1.0 / nonzero(dot(n, d)), frame.right,
-                            frame.down, frame.inv_focal);
-  } else {
-    // Box face: the two other axes, u horizontal (y, or x on the y faces)
-    // and v down (z, or y on the top and bottom), about the face's centre.
-    n = face_normal(face);
-    const int axis = face / 2;
-    const int u_axis = axis == 0 ? 1 : 0;
-    const int v_axis = axis == 2 ? 1 : 2;
-    u = 0.5 + (component(p, u_axis) - component(c, u_axis)) * look.u_per_m;
-    v = 0.5 + (component(p, v_axis) - component(c, v_axis)) * look.v_per_m;
-    const double plane_m = (face % 2) != 0 ? component(box.max, axis) : component(box.min, axis);
-    footprint = axis_footprint_m(hit.t, frame.origin, d, axis, plane_m, frame.right, frame.down, frame.inv_focal);
+  if (face != kFaceCylinderSide) {
+    return shade_plane(frame, face_maps_[static_cast<std::size_t>(part * 6 + face)], hit.t, u_ray, v_ray);
   }
+  // A cylinder's side: by angle round the axis (arc length from the side
+  // facing -x, + to the right as seen from there; the seam is at the back)
+  // and height.
+  const WorldBox& box = frame_parts_[static_cast<std::size_t>(part)].box;
+  const SurfaceLook& look = part_looks_[static_cast<std::size_t>(part)];
+  const WorldVec c = box_centre(box);
+  const WorldVec p = frame.origin + d * hit.t;
+  const double radius_m = 0.5 * (box.max.x - box.min.x);
+  const WorldVec n{(p.x - c.x) / radius_m, (p.y - c.y) / radius_m, 0.0};
+  const double u = 0.5 + std::atan2(n.y, -n.x) * radius_m * look.u_per_m;
+  const double v = 0.5 + (p.z - c.z) * look.v_per_m;
+  const double inv_nd = 1.0 / nonzero(dot(n, d));
+  const double footprint =
+      footprint_m(hit.t, u_ray, v_ray, dot(n, frame.right) * inv_nd, dot(n, frame.down) * inv_nd, frame.inv_focal);
   const float texel = textures_[static_cast<std::size_t>(look.texture)].sample(u, v, footprint * look.texels_per_m,
                                                                                  TextureWrap::kMirror);
   return static_cast<float>(texel * face_shading(n));
@@ -488,56 +522,60 @@ WorldVec WorldRenderer::pixel_ray(const Frame& frame, double u, double v) const 
                   nonzero(frame.forward.z + u * frame.right.z + v * frame.down.z)};
 }
 
-// A pixel straddling an edge: a grid of rays sorts the pixel's area by the
-// surface it sees; each surface is shaded once, at the centroid of its
-// share, and weighted by it (box-filter coverage, quantised to 1/16). The
-// rays are traced against the parts seen by the centre rays of the pixel
-// and its 8 neighbours only (a part none of them sees is thinner than a
-// pixel, and the centre rays miss it too).
+// A pixel straddling an edge: kWorldEdgeSamples rays sort the pixel's
+// area by the surface they see; each surface is shaded once, at the
+// centroid of its rays, and weighted by its share (box-filter coverage).
+// The rays are an n-rooks pattern (one per column and per row of an n x n
+// grid, row = 3 column mod n): an axis-aligned edge, the common case
+// (panel sides, the horizon), then gets n coverage levels, as an n x n
+// grid would give with n^2 rays. The rays are traced against the parts
+// seen by the centre rays of the pixel and its 8 neighbours only (a part
+// none of them sees is thinner than a pixel, and the centre rays miss it too).
 float WorldRenderer::edge_value(const Frame& frame, int x, int y, const int* candidates, int candidate_count) const {
-  constexpr int kGrid = kWorldEdgeSubsamplesPerAxis;
+  constexpr int kSamples = kWorldEdgeSamples;
+  static_assert(kSamples % 3 != 0, "the n-rooks rows need 3 coprime with n");
   constexpr int kMaxGroups = 8;
   std::uint16_t ids[kMaxGroups];
   int counts[kMaxGroups];
   double sum_u[kMaxGroups], sum_v[kMaxGroups];
   Hit first_hit[kMaxGroups];
-  WorldVec first_ray[kMaxGroups];
+  double first_u[kMaxGroups], first_v[kMaxGroups];
   int groups = 0;
-  const double step = frame.inv_focal / kGrid;
+  const double step = frame.inv_focal / kSamples;
   const double u0 = column_u_[static_cast<std::size_t>(x)] - 0.5 * frame.inv_focal + 0.5 * step;
   const double v0 = row_v_[static_cast<std::size_t>(y)] - 0.5 * frame.inv_focal + 0.5 * step;
-  for (int sy = 0; sy < kGrid; ++sy) {
-    for (int sx = 0; sx < kGrid; ++sx) {
-      const double u = u0 + sx * step;
-      const double v = v0 + sy * step;
-      const WorldVec d = pixel_ray(frame, u, v);
-      const Hit hit = trace(frame, d, x, y, candidates, candidate_count);
-      int g = 0;
-      while (g < groups && ids[g] != hit.id) ++g;
-      if (g == groups) {
-        if (groups == kMaxGroups) g = kMaxGroups - 1;  // more surfaces than groups: share the last
-        else {
-          ids[g] = hit.id;
-          counts[g] = 0;
-          sum_u[g] = sum_v[g] = 0.0;
-          first_hit[g] = hit;
-          first_ray[g] = d;
-          ++groups;
-        }
+  for (int i = 0; i < kSamples; ++i) {
+    const double u = u0 + i * step;
+    const double v = v0 + ((3 * i) % kSamples) * step;
+    const Hit hit = trace(frame, pixel_ray(frame, u, v), candidates, candidate_count);
+    int g = 0;
+    while (g < groups && ids[g] != hit.id) ++g;
+    if (g == groups) {
+      if (groups == kMaxGroups) {
+        g = kMaxGroups - 1;  // more surfaces than groups: share the last
+      } else {
+        ids[g] = hit.id;
+        counts[g] = 0;
+        sum_u[g] = sum_v[g] = 0.0;
+        first_hit[g] = hit;
+        first_u[g] = u;
+        first_v[g] = v;
+        ++groups;
       }
-      ++counts[g];
-      sum_u[g] += u;
-      sum_v[g] += v;
     }
+    ++counts[g];
+    sum_u[g] += u;
+    sum_v[g] += v;
   }
   double value = 0.0;
   for (int g = 0; g < groups; ++g) {
-    const WorldVec d = pixel_ray(frame, sum_u[g] / counts[g], sum_v[g] / counts[g]);
-    const double t = surface_t(frame, ids[g], d);
-    const float grey = t > 0.0 ? shade(frame, Hit{t, ids[g]}, d) : shade(frame, first_hit[g], first_ray[g]);
+    const double u = sum_u[g] / counts[g];
+    const double v = sum_v[g] / counts[g];
+    const double t = surface_t(frame, ids[g], pixel_ray(frame, u, v));
+    const float grey = t > 0.0 ? shade(frame, Hit{t, ids[g]}, u, v) : shade(frame, first_hit[g], first_u[g], first_v[g]);
     value += grey * counts[g];
   }
-  return static_cast<float>(value / (kGrid * kGrid));
+  return static_cast<float>(value / kSamples);
 }
 
 // Radiance (before gain and noise) of every pixel into radiance_: one ray
@@ -546,12 +584,22 @@ void WorldRenderer::render_radiance(const Frame& frame) const {
   const int width = camera_.width_px;
   const int height = camera_.height_px;
   for (int y = 0; y < height; ++y) {
+    // The row's parts, and the column boundaries of their rectangles: between
+    // two consecutive boundaries the set of parts to trace does not change.
     int active = 0;
+    int boundary_count = 0;
+    int* boundaries = boundaries_.data();
+    boundaries[boundary_count++] = 0;
+    boundaries[boundary_count++] = width;
     for (int i = 0; i < frame.visible_count; ++i) {
       const int part = visible_[static_cast<std::size_t>(i)];
       const ScreenRect& r = rects_[static_cast<std::size_t>(part)];
-      if (y >= r.y0 && y <= r.y1) active_[static_cast<std::size_t>(active++)] = part;
+      if (y < r.y0 || y > r.y1) continue;
+      active_[static_cast<std::size_t>(active++)] = part;
+      boundaries[boundary_count++] = r.x0;
+      boundaries[boundary_count++] = r.x1 + 1;
     }
+    std::sort(boundaries, boundaries + boundary_count);
     const double v = row_v_[static_cast<std::size_t>(y)];
     std::uint16_t* ids = ids_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
     float* radiance = radiance_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
@@ -559,14 +607,24 @@ void WorldRenderer::render_radiance(const Frame& frame) const {
     // core overlaps several pixels' divisions and texture fetches instead
     // of waiting out one pixel's long chain (ray, hit, footprint, texel).
     double* hit_t = row_t_.data();
-    for (int x = 0; x < width; ++x) {
-      const Hit hit = trace(frame, pixel_ray(frame, column_u_[static_cast<std::size_t>(x)], v), x, y, active_.data(),
-                            active);
-      ids[x] = hit.id;
-      hit_t[x] = hit.t;
+    for (int b = 0; b + 1 < boundary_count; ++b) {
+      const int x_begin = boundaries[b];
+      const int x_end = std::min(boundaries[b + 1], width);
+      if (x_begin >= x_end) continue;
+      int* candidates = segment_parts_.data();
+      int count = 0;
+      for (int i = 0; i < active; ++i) {
+        const ScreenRect& r = rects_[static_cast<std::size_t>(active_[static_cast<std::size_t>(i)])];
+        if (r.x0 <= x_begin && r.x1 >= x_end - 1) candidates[count++] = active_[static_cast<std::size_t>(i)];
+      }
+      for (int x = x_begin; x < x_end; ++x) {
+        const Hit hit = trace(frame, pixel_ray(frame, column_u_[static_cast<std::size_t>(x)], v), candidates, count);
+        ids[x] = hit.id;
+        hit_t[x] = hit.t;
+      }
     }
     for (int x = 0; x < width; ++x) {
-      radiance[x] = shade(frame, Hit{hit_t[x], ids[x]}, pixel_ray(frame, column_u_[static_cast<std::size_t>(x)], v));
+      radiance[x] = shade(frame, Hit{hit_t[x], ids[x]}, column_u_[static_cast<std::size_t>(x)], v);
     }
   }
   // The edge pass reads ids only, so it may overwrite radiance in place.

@@ -20,7 +20,7 @@
 // - a fixed per-face shading factor, so the faces of an untextured box
 //   differ and its edges stay visible;
 // - pixels whose neighbours see another surface (silhouettes, box edges,
-//   the horizon) are resampled on a 4 x 4 grid: edges are antialiased by
+//   the horizon) are resampled with 8 rays: edges are antialiased by
 //   coverage, as a real sensor integrates them;
 // - gain(t) = light_gain (1 + light_amplitude sin(2 pi t / light_period_s)),
 //   then additive Gaussian noise (seeded by World::seed and the frame seed),
@@ -44,8 +44,9 @@
 
 namespace loom::sim {
 
-// Edge pixels are resampled on a grid of this many rays per axis.
-inline constexpr int kWorldEdgeSubsamplesPerAxis = 4;
+// Rays per edge pixel (an n-rooks pattern: n coverage levels for an
+// axis-aligned edge).
+inline constexpr int kWorldEdgeSamples = 8;
 // Solid parts the renderer can hold (surface ids are 16-bit, 8 per part).
 inline constexpr int kMaxWorldParts = 4096;
 inline constexpr int kMaxMotionBlurSamples = 16;
@@ -82,21 +83,29 @@ class WorldRenderer {
   int texture_count() const { return static_cast<int>(textures_.size()); }
 
  private:
-  struct PartLook {
-    int object = 0;             // index into world_.objects
+  // A surface's texture and scale.
+  struct SurfaceLook {
     int texture = 0;            // index into textures_
     double texels_per_m = 0.0;  // level-0 texels per metre of surface
     double u_per_m = 0.0;       // texture coordinate per metre of surface
     double v_per_m = 0.0;
   };
-  struct SurfaceLook {
-    int texture = 0;
-    double texels_per_m = 0.0;
-    double u_per_m = 0.0;
-    double v_per_m = 0.0;
-  };
   struct ScreenRect {
     int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // inclusive pixel range
+  };
+  // How an axis-aligned plane (a room surface, the backdrop, a box face) is
+  // textured: texture coordinates u = u0 + cu p[u_axis], v = v0 + cv p[v_axis]
+  // of the hit point p; the per-frame footprint factors (prepare_plane).
+  struct PlaneMap {
+    int texture = 0;
+    double texels_per_m = 0.0;
+    int axis = 0;  // of the normal: 0 x, 1 y, 2 z
+    double plane_m = 0.0;
+    int u_axis = 0, v_axis = 1;
+    double u0 = 0.0, cu = 0.0, v0 = 0.0, cv = 0.0;
+    double shading = 1.0;
+    double s_right = 0.0, s_down = 0.0;
+    bool gap_ok = false;
   };
   struct Hit {
     double t = 1e300;      // along the (non-unit) ray
@@ -107,8 +116,11 @@ class WorldRenderer {
   int texture_index(const std::string& key, const std::string& name, bool flat, int flat_grey, std::string* error);
   void setup_frame(double t_s, const CameraPose& pose, Frame* frame) const;
   WorldVec pixel_ray(const Frame& frame, double u, double v) const;
-  Hit trace(const Frame& frame, const WorldVec& d, int x, int y, const int* candidates, int candidate_count) const;
-  float shade(const Frame& frame, const Hit& hit, const WorldVec& d) const;
+  Hit trace(const Frame& frame, const WorldVec& d, const int* candidates, int candidate_count) const;
+  // The pixel ray is forward + u right + v down (u, v: camera units).
+  float shade(const Frame& frame, const Hit& hit, double u, double v) const;
+  float shade_plane(const Frame& frame, const PlaneMap& map, double t, double u, double v) const;
+  static void prepare_plane(const Frame& frame, double plane_m, PlaneMap* map);
   double surface_t(const Frame& frame, std::uint16_t id, const WorldVec& d) const;
   float edge_value(const Frame& frame, int x, int y, const int* candidates, int candidate_count) const;
   void render_radiance(const Frame& frame) const;
@@ -117,18 +129,20 @@ class WorldRenderer {
   PinholeCamera camera_;
   std::vector<Texture> textures_;
   std::vector<std::string> texture_keys_;
-  std::vector<PartLook> part_looks_;  // one per solid part, in object order
-  std::vector<int> parts_per_object_;
-  SurfaceLook floor_, ceiling_, walls_;
+  std::vector<SurfaceLook> part_looks_;  // one per solid part, in object order
+  PlaneMap environment_maps_[8];  // by surface id, 1 (floor) .. 7 (backdrop)
   // Ray offsets (camera units, z = 1) of the pixel centres' columns and rows.
   std::vector<double> column_u_;
   std::vector<double> row_v_;
 
   // Frame scratch, sized in init (render is const but reuses them).
   mutable std::vector<ObjectPart> frame_parts_;
+  mutable std::vector<PlaneMap> face_maps_;  // 6 per part: its box faces at the frame's time
   mutable std::vector<ScreenRect> rects_;
   mutable std::vector<int> visible_;
-  mutable std::vector<int> active_;
+  mutable std::vector<int> active_;         // parts whose rectangle spans the row
+  mutable std::vector<int> segment_parts_;  // ... and the current run of columns
+  mutable std::vector<int> boundaries_;     // the runs' column boundaries
   mutable std::vector<std::uint16_t> ids_;
   mutable std::vector<double> row_t_;
   mutable std::vector<float> radiance_;

@@ -16,7 +16,8 @@ namespace {
 constexpr double kMinRayT = 1e-9;
 
 WorldVec displacement_at(const SceneObject& object, double t_s) {
-  const double moving_s = std::max(0.0, t_s - object.motion_start_s);
+  double moving_s = std::max(0.0, t_s - object.motion_start_s);
+  if (object.motion_duration_s > 0.0) moving_s = std::min(moving_s, object.motion_duration_s);
   return WorldVec{object.velocity_mps.x * moving_s, object.velocity_mps.y * moving_s,
                   object.velocity_mps.z * moving_s};
 }

@@ -56,6 +56,9 @@ struct SceneObject {
   // Motion: still until start_s, then constant velocity (NED, m/s).
   WorldVec velocity_mps{};
   double motion_start_s = 0.0;
+  // > 0: the object stops after moving this long (a walker that comes
+  // towards the vehicle and stands); 0: it moves on for ever.
+  double motion_duration_s = 0.0;
   // Appearance: a texture name (textures_dir/<name>.pgm or a seeded
   // procedural pattern, host_sim/texture.hpp), texels per metre of surface
   // (0: the texture spans the object's largest face), and untextured: a flat
