@@ -142,23 +142,15 @@ void AvoidanceNavigator::size_sidestep(const NavigatorInput& in, const Expansion
   // Only ever further out on the latched side.
   if (side_lr != 0.0f && side_lr * target_lr > side_lr * e.target_right_m) e.target_right_m = target_lr;
   if (side_ud != 0.0f && side_ud * target_ud > side_ud * e.target_up_m) e.target_up_m = target_ud;
-  // One axis only (departure): both sidesteps at once clear the obstacle
-  // no sooner than the faster one, and the other moves the vehicle where
-  // the camera does not look (a tree's crown above its trunk, the ceiling).
-  // The slower axis is dropped at the first sizing; the vertical one
-  // counts its lag (vertical_speed_time_constant of the vehicle).
-  if (e.lateral != LateralManeuver::kNone && e.vertical != VerticalManeuver::kNone) {
-    const AvoidanceConfig& a = config_.avoidance;
-    const float t_lr = std::fabs(e.target_right_m - now.right_m) / std::max(a.max_lateral_speed_mps, 1e-3f);
-    const float t_ud = std::fabs(e.target_up_m - now.up_m) / std::max(a.max_climb_rate_mps, 1e-3f) +
-                       config_.vertical_lag_s;
-    if (t_lr <= t_ud) {
-      e.vertical = VerticalManeuver::kNone;
-      e.target_up_m = 0.0f;
-    } else {
-      e.lateral = LateralManeuver::kNone;
-      e.target_right_m = 0.0f;
-    }
+  // Algorithm 3 may combine a lateral and a vertical sidestep. Departure:
+  // a climb combined with a lateral sidestep is dropped (the lateral one
+  // clears the obstacle alone, and the climb takes the vehicle into space
+  // above the ROI it has not seen: a tree's crown over its trunk, a
+  // ceiling); a descent is kept (it clears hanging obstacles whose width
+  // the hull underestimates).
+  if (e.lateral != LateralManeuver::kNone && e.vertical == VerticalManeuver::kUp) {
+    e.vertical = VerticalManeuver::kNone;
+    e.target_up_m = 0.0f;
   }
   // Altitude limits. A vertical sidestep that would need to leave them
   // cannot clear the obstacle (a wall standing on the floor "avoided"
@@ -222,6 +214,14 @@ void AvoidanceNavigator::on_obstacle(const NavigatorInput& in, NavigatorOutput* 
   if (e.lateral == LateralManeuver::kNone && e.vertical == VerticalManeuver::kNone) {
     e.lateral = d.lateral;
     e.vertical = d.vertical;
+    // Departure: a vertical sidestep out of the altitude limits is no
+    // sidestep (a wall on the floor "passed" below). With no lateral zone
+    // left after the narrow-zone filter, the wider of the raw zones is
+    // taken: an obstacle wider than the ROI still ends on one side, and
+    // the target grows with every new detection.
+    if (e.lateral == LateralManeuver::kNone && (r.zones.left_px > 0.0f || r.zones.right_px > 0.0f) &&
+        (e.vertical == VerticalManeuver::kNone || !vertical_feasible(in, r, e.vertical)))
+      e.lateral = r.zones.right_px > r.zones.left_px ? LateralManeuver::kRight : LateralManeuver::kLeft;
   }
   const bool hover_now = d.action == AvoidanceAction::kHover || d.action == AvoidanceAction::kHoverNoFreeZone;
   if (hover_now && !e.hover) {
@@ -330,6 +330,22 @@ bool AvoidanceNavigator::early_warning(const NavigatorInput& in, const Expansion
   }
   warning_run_ = warn ? warning_run_ + 1 : 0;
   return warning_run_ >= config_.warning_confirm_frames;
+}
+
+// Would the vertical sidestep fit in the altitude limits (its edge-sized need)?
+bool AvoidanceNavigator::vertical_feasible(const NavigatorInput& in, const ExpansionResult& r,
+                                           VerticalManeuver side) const {
+  const PinholeIntrinsics& cam = config_.camera;
+  if (!(cam.fy_px > 0.0)) return true;
+  const float range_m = estimate_range_m(in, r);
+  const float y_edge = static_cast<float>(r.roi.y) + (side == VerticalManeuver::kUp ? r.obstacle_box.min_y : r.obstacle_box.max_y);
+  const float edge_up_m =
+      range_m * std::tan(std::atan((static_cast<float>(cam.cy_px) - y_edge) / static_cast<float>(cam.fy_px)) + in.pitch_rad);
+  const float need_m = (side == VerticalManeuver::kUp ? edge_up_m : -edge_up_m) + config_.edge_margin_m +
+                       safety_ud_m(config_.avoidance);
+  const float altitude = -in.position.z_m;
+  const float target_alt = side == VerticalManeuver::kUp ? altitude + need_m : altitude - need_m;
+  return target_alt >= config_.min_altitude_m && target_alt <= config_.max_altitude_m;
 }
 
 bool AvoidanceNavigator::sidestep_done(const NavigatorInput& in) const {

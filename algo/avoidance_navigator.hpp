@@ -75,9 +75,6 @@ struct NavigatorConfig {
   // keypoints stop short of an obstacle's edge, so an obstacle wider than
   // the ROI still leaves a zone of a few pixels that is not free room.
   float zero_zone_fraction = 0.06f;
-  // The vertical-speed loop's lag (the AR.Drone's 0.71 s, host_sim/quadrotor_model.hpp):
-  // a vertical sidestep is that much slower than its speed alone says.
-  float vertical_lag_s = 0.7f;
   // Altitude limits for vertical maneuvers and holds (above the ground).
   float min_altitude_m = 0.6f;
   float max_altitude_m = 3.0f;
@@ -219,6 +216,7 @@ class AvoidanceNavigator {
     double start_s = 0.0;
   };
   bool sidestep_done(const NavigatorInput& in) const;
+  bool vertical_feasible(const NavigatorInput& in, const ExpansionResult& r, VerticalManeuver side) const;
 
   void on_obstacle(const NavigatorInput& in, NavigatorOutput* out);
   void size_sidestep(const NavigatorInput& in, const ExpansionResult& r, float range_m);

@@ -6,12 +6,16 @@
 
 #include "algo/avoidance_navigator.hpp"
 #include "algo/expansion_config.hpp"
+#include "algo/motion_detector.hpp"
+#include "algo/multi_target_tracker.hpp"
 
 namespace loom::fw {
 
 struct TaskBudgets {
   std::int64_t capture_us = 4000;   // read one frame into a pool slot
   std::int64_t detect_us = 30000;   // describe, match, measure (SIFT, 640x480 ROI)
+  std::int64_t motion_us = 12000;  // corners, LK, homography, B image, clusters (640x480 at 320 px)
+  std::int64_t track_us = 1000;    // Kalman tracks, association, the obstacle list
   std::int64_t decide_us = 500;
   std::int64_t log_us = 8000;       // host sinks write CSV rows and pictures
 };
@@ -38,6 +42,12 @@ struct AppConfig {
   // in from `detector` at init.
   bool navigation_enabled = false;
   NavigatorConfig navigator{};
+  // Moving obstacles (issue 4): the motion-detection and tracking tasks.
+  // Off: their rows stay in the table and do nothing (and no memory is
+  // carved for them).
+  bool motion_enabled = true;
+  MotionDetectorConfig motion{};
+  TrackerConfig tracker{};
 };
 
 }  // namespace loom::fw

@@ -1,6 +1,8 @@
 // See detection_app.hpp. The task table below is the module's timetable.
 #include "firmware/detection_app.hpp"
 
+#include "firmware/heap_tuning.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -11,7 +13,10 @@ namespace loom::fw {
 std::size_t DetectionApp::startup_bytes(const AppConfig& config) {
   return FramePool::required_bytes(config.width_px, config.height_px) + PoolMatAllocator::required_bytes() +
          round_up_to_align(ExpansionDetector::arena_bytes_needed(config.detector, config.width_px, config.height_px)) +
-         4 * kRegionAlign_bytes;
+         (config.motion_enabled
+              ? round_up_to_align(MotionDetector::arena_bytes_needed(config.motion, config.width_px, config.height_px))
+              : 0) +
+         5 * kRegionAlign_bytes;
 }
 
 bool DetectionApp::fail(const char* message) {
@@ -24,6 +29,7 @@ double DetectionApp::now_s() const { return static_cast<double>(schedule_clock_.
 bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autopilot* autopilot, DetectionSink* sink,
                         ForeignCallObserver* observer) {
   config_ = config;
+  observer_ = observer;
   camera_ = camera;
   autopilot_ = autopilot;
   sink_ = sink;
@@ -35,6 +41,7 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
   // OpenCV on the calling thread only: the cooperative loop's timing is
   // then the tasks' own, and results do not depend on a thread pool.
   cv::setNumThreads(0);
+  keep_freed_heap_memory();
 
   memory_.emplace(startup_bytes(config_));
   if (!memory_->ok()) return fail("start-up memory refused by the system");
@@ -50,6 +57,18 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
                       observer))
     return fail("detector refused its configuration (image size, ROI or feature type)");
   detector_arena_.seal();
+  if (config_.motion_enabled) {
+    const std::size_t motion_bytes =
+        MotionDetector::arena_bytes_needed(config_.motion, config_.width_px, config_.height_px);
+    auto* motion_memory =
+        motion_bytes > 0 ? static_cast<std::byte*>(pools_->carve("motion", motion_bytes, kRegionAlign_bytes)) : nullptr;
+    if (motion_memory == nullptr) return fail("motion detector region refused");
+    motion_arena_ = ByteArena(motion_memory, motion_bytes);
+    if (!motion_.init(config_.motion, config_.width_px, config_.height_px, &motion_arena_))
+      return fail("motion detector refused its configuration");
+    motion_arena_.seal();
+    tracker_ = MultiTargetTracker(config_.tracker);
+  }
   if (config_.navigation_enabled) {
     NavigatorConfig nav = config_.navigator;
     nav.camera = intrinsics_from_diagonal_fov(config_.width_px, config_.height_px, config_.detector.camera_fov_diag_deg);
@@ -63,8 +82,10 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
     // function       context  name       rate_hz                  budget_us                  priority
     {&capture_task,   this,    "capture", config_.camera_rate_hz,  config_.budgets.capture_us, 0},
     {&detect_task,    this,    "detect",  config_.camera_rate_hz,  config_.budgets.detect_us,  1},
-    {&decide_task,    this,    "decide",  config_.camera_rate_hz,  config_.budgets.decide_us,  2},
-    {&log_task,       this,    "log",     config_.camera_rate_hz,  config_.budgets.log_us,     3},
+    {&motion_task,    this,    "motion",  config_.camera_rate_hz,  config_.budgets.motion_us,  2},
+    {&track_task,     this,    "track",   config_.camera_rate_hz,  config_.budgets.track_us,   3},
+    {&decide_task,    this,    "decide",  config_.camera_rate_hz,  config_.budgets.decide_us,  4},
+    {&log_task,       this,    "log",     config_.camera_rate_hz,  config_.budgets.log_us,     5},
   };
   // clang-format on
   const TableCheck check = scheduler_.init(table);
@@ -120,6 +141,7 @@ void DetectionApp::detect_task(void* self) {
   if (app.have_done_) {  // log never ran: free its frame before reusing the slot
     app.frames_.release(app.done_slot_.data);
     app.have_done_ = false;
+    app.have_motion_ = false;
   }
   const hal::CameraFrame& f = app.pending_frame_;
   const ExpansionResult& r =
@@ -133,6 +155,43 @@ void DetectionApp::detect_task(void* self) {
   if (r.skip == ExpansionSkip::kNone) ++app.counters_.frames_evaluated;
   if (r.obstacle) ++app.counters_.obstacle_frames;
   if (r.hover) ++app.counters_.hover_frames;
+}
+
+// Moving obstacles, seed 001 III.1: on the frame detect has just finished
+// (still in its slot until log releases it).
+void DetectionApp::motion_task(void* self) {
+  auto& app = *static_cast<DetectionApp*>(self);
+  if (!app.config_.motion_enabled || !app.have_done_ || app.have_motion_) return;
+  const hal::CameraFrame& f = app.done_frame_;
+  app.motion_status_ =
+      app.motion_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, &app.motion_detections_, nullptr,
+                         app.observer_);
+  app.have_motion_ = true;
+  ++app.counters_.motion_frames;
+  if (app.motion_status_ == MotionFrameStatus::kBackgroundFitFailed ||
+      app.motion_status_ == MotionFrameStatus::kTooFewCorners || app.motion_status_ == MotionFrameStatus::kTooFewTracks)
+    ++app.counters_.motion_failures;
+}
+
+// Seed 001 III.2: the detections into tracks, then the one obstacle list.
+// A frame without a background model gives no detections: the tracks coast.
+void DetectionApp::track_task(void* self) {
+  auto& app = *static_cast<DetectionApp*>(self);
+  if (app.config_.motion_enabled && app.have_motion_) {
+    BoundingBox boxes[cap::kMaxMotionClusters];
+    std::size_t n = 0;
+    for (const MotionDetection& d : app.motion_detections_) boxes[n++] = d.box();
+    if (app.motion_status_ != MotionFrameStatus::kOk) n = 0;
+    const bool warming = app.motion_status_ == MotionFrameStatus::kWarmingUp ||
+                         app.motion_status_ == MotionFrameStatus::kNotInitialised ||
+                         app.motion_status_ == MotionFrameStatus::kBadFrame ||
+                         app.motion_status_ == MotionFrameStatus::kBadTimestamp;
+    if (!warming) {
+      const double t_s = static_cast<double>(app.done_frame_.timestamp_us) * 1e-6;
+      app.tracker_.step(t_s, Span<const BoundingBox>(boxes, n), &app.tracks_);
+    }
+  }
+  build_obstacle_list(app.detector_.last(), app.tracks_, &app.obstacles_);
 }
 
 void DetectionApp::decide_task(void* self) {
@@ -206,6 +265,8 @@ void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& sta
 void DetectionApp::log_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
   if (!app.have_done_) return;
+  if (app.sink_ != nullptr && app.have_motion_) app.sink_->on_tracks(app.done_frame_, app.motion_status_, app.tracks_);
+  app.have_motion_ = false;
   if (app.sink_ != nullptr) app.sink_->on_frame(app.done_frame_, app.detector_.last(), app.last_command_);
   app.frames_.release(app.done_slot_.data);
   app.have_done_ = false;

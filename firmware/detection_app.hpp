@@ -37,6 +37,8 @@ struct AppCounters {
   std::uint32_t commands_sent = 0;
   std::uint32_t commands_refused = 0;  // the autopilot link refused a command
   std::uint32_t invalid_states = 0;    // no usable vehicle state (NaN, link down)
+  std::uint32_t motion_frames = 0;     // frames the motion detector processed
+  std::uint32_t motion_failures = 0;   // of those, no background model (too few corners / inliers)
   std::uint32_t setpoints_sent = 0;    // closed-loop navigation
   std::uint32_t setpoints_refused = 0;
 };
@@ -60,6 +62,10 @@ class DetectionApp {
   bool load_path(const NedPoint& start, const NedPoint* waypoints, int count);
   bool load_hover(const NedPoint& point, double duration_s);
   const AvoidanceNavigator& navigator() const { return navigator_; }
+  // The decision layer's list: the frontal obstacle and the tracks.
+  const ObstacleList& obstacles() const { return obstacles_; }
+  const TrackReports& tracks() const { return tracks_; }
+  const MultiTargetTracker& tracker() const { return tracker_; }
 
   // One pass of the task table; the tick lasts one camera period.
   TickResult tick();
@@ -78,6 +84,8 @@ class DetectionApp {
  private:
   static void capture_task(void* self);
   static void detect_task(void* self);
+  static void motion_task(void* self);
+  static void track_task(void* self);
   static void decide_task(void* self);
   static void log_task(void* self);
   void navigate(double now, bool stale, const hal::VehicleState& state, bool state_ok);
@@ -98,6 +106,15 @@ class DetectionApp {
   ByteArena detector_arena_;
   ExpansionDetector detector_;
   AvoidanceNavigator navigator_;
+  ByteArena motion_arena_;
+  ForeignCallObserver* observer_ = nullptr;  // sees every OpenCV call (tests count their heap use)
+  MotionDetector motion_;
+  MultiTargetTracker tracker_;
+  MotionDetections motion_detections_;
+  MotionFrameStatus motion_status_ = MotionFrameStatus::kWarmingUp;
+  bool have_motion_ = false;  // motion ran on the done frame; track has not yet
+  TrackReports tracks_;
+  ObstacleList obstacles_;
   std::uint32_t results_made_ = 0;          // detect task runs that produced a result
   std::uint32_t results_seen_by_decide_ = 0;
 

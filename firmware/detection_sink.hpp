@@ -5,6 +5,8 @@
 
 #include "algo/avoidance_navigator.hpp"
 #include "algo/expansion_result.hpp"
+#include "algo/motion_detector.hpp"
+#include "algo/obstacle_list.hpp"
 #include "hal/autopilot.hpp"
 #include "hal/camera.hpp"
 
@@ -19,6 +21,10 @@ class DetectionSink {
   // Closed-loop navigation: every decide step's output (setpoint, phase,
   // events). Default: ignored.
   virtual void on_navigation(std::int64_t /*t_us*/, const NavigatorOutput& /*output*/) {}
+  // Moving obstacles: the frame's motion status and confirmed tracks (the
+  // same frame as on_frame, before it). Default: ignored.
+  virtual void on_tracks(const hal::CameraFrame& /*frame*/, MotionFrameStatus /*status*/,
+                         const TrackReports& /*tracks*/) {}
 };
 
 }  // namespace loom::fw

@@ -7,7 +7,8 @@ loom_project_warnings(loom_host_sim)
 
 add_executable(loom_sim loom_sim_main.cpp)
 target_link_libraries(loom_sim PRIVATE loom_host_sim)
-target_compile_definitions(loom_sim PRIVATE LOOM_DEFAULT_DATA_DIR="${LOOM_SHARED_DATA_DIR}")
+target_compile_definitions(loom_sim PRIVATE LOOM_DEFAULT_DATA_DIR="${LOOM_SHARED_DATA_DIR}"
+  LOOM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 loom_project_warnings(loom_sim)
 # The campaign flies independent flights on worker threads (one firmware app each).
 find_package(Threads REQUIRED)

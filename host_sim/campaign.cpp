@@ -28,7 +28,7 @@ std::string obstacle_line(ObstacleClass c, bool indoor, bool untextured, bool fi
                           SeededRandom* rng) {
   char place[64];
   if (first) {
-    std::snprintf(place, sizeof place, "x=7..9");
+    std::snprintf(place, sizeof place, "x=6..7.5");
   } else {
     std::snprintf(place, sizeof place, "after=5..6");
   }
@@ -98,7 +98,7 @@ std::string header(const char* kind, const char* name, bool indoor, double fps_h
 }
 
 constexpr int kObstaclesPerStraightFlight = 3;
-constexpr double kUntexturedShare = 0.1;  // of walls and pillars
+constexpr double kUntexturedShare = 0.05;  // of walls and pillars: the paper lost 4 of 80 indoor walls (Table 1)
 // The campaign's camera rate. 30 Hz (the AR.Drone's) renders twice the
 // frames: 1000 obstacles then take about 25 minutes on the 2-core
 // machine; at 15 Hz they fit the 15-minute budget. `--fps 30` runs it at 30.
@@ -121,7 +121,7 @@ std::string campaign_flight_text(int index, std::uint32_t seed, double fps_hz) {
     // Section 5.2: a walker (or a pushed obstacle) comes at the hovering
     // vehicle and would walk through where it hovers (then stands): it
     // must back away. One per flight, starting 6-8 m ahead.
-    text += "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=0 y=0 altitude=1.5\nhold_s 11\ntimeout_s 16\n";
+    text += "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=0 y=0 altitude=1.5\nhold_s 9.5\ntimeout_s 14\n";
     const bool person = rng.uniform01() < 0.6;
     const double x0 = rng.uniform(6.0, 8.0), speed = rng.uniform(1.0, 1.5);
     char line[512];
@@ -133,7 +133,7 @@ std::string campaign_flight_text(int index, std::uint32_t seed, double fps_hz) {
     text += line;
     return text;
   }
-  double length_m = 9.0 + 5.5 * (kObstaclesPerStraightFlight - 1) + 4.0;
+  double length_m = 7.5 + 5.5 * (kObstaclesPerStraightFlight - 1) + 3.0;
   char path[160];
   std::snprintf(path, sizeof path, "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=%.1f y=0 altitude=1.5\ntimeout_s %.0f\n",
                 length_m, length_m / 2.0 * 2.2 + 10.0);

@@ -41,13 +41,38 @@ bool CsvDetectionSink::open(const std::string& out_dir, bool write_pictures, int
     return false;
   }
   std::fprintf(csv_, "%s\n", detections_csv_header());
+  const std::string tracks_path = out_dir + "/tracks.csv";
+  tracks_csv_ = std::fopen(tracks_path.c_str(), "w");
+  if (tracks_csv_ == nullptr) {
+    *error = "cannot write " + tracks_path + ": " + std::strerror(errno);
+    return false;
+  }
+  std::fprintf(tracks_csv_, "frame,track_id,x,y,w,h,vx,vy,state,expansion_rate_per_s,ttc_s\n");
   return true;
+}
+
+void CsvDetectionSink::on_tracks(const hal::CameraFrame& frame, MotionFrameStatus /*status*/,
+                                 const TrackReports& tracks) {
+  if (tracks_csv_ == nullptr) return;
+  for (const TrackReport& t : tracks) {
+    const BoundingBox b = t.box();
+    const int n = std::fprintf(tracks_csv_, "%lld,%u,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%s,%.4f,%.3f\n",
+                               static_cast<long long>(frame.source_id), t.id, b.min_x, b.min_y, b.width(), b.height(),
+                               t.vx_pxps, t.vy_pxps, t.updated ? "confirmed" : "coasting", t.expansion_rate_per_s,
+                               t.time_to_contact_s);
+    if (n < 0) ++write_errors_;
+    ++track_rows_;
+  }
 }
 
 void CsvDetectionSink::close() {
   if (csv_ != nullptr) {
     if (std::fclose(csv_) != 0) ++write_errors_;
     csv_ = nullptr;
+  }
+  if (tracks_csv_ != nullptr) {
+    if (std::fclose(tracks_csv_) != 0) ++write_errors_;
+    tracks_csv_ = nullptr;
   }
 }
 

@@ -22,6 +22,9 @@ class CsvDetectionSink final : public fw::DetectionSink {
             std::string* error);
   void close();
   void on_frame(const hal::CameraFrame& frame, const ExpansionResult& result, hal::VehicleCommand command) override;
+  // OUT/tracks.csv (docs/data-formats.md): one row per confirmed track and frame.
+  void on_tracks(const hal::CameraFrame& frame, MotionFrameStatus status, const TrackReports& tracks) override;
+  int track_rows() const { return track_rows_; }
 
   int rows() const { return rows_; }
   int pictures() const { return pictures_; }
@@ -31,6 +34,8 @@ class CsvDetectionSink final : public fw::DetectionSink {
 
  private:
   std::FILE* csv_ = nullptr;
+  std::FILE* tracks_csv_ = nullptr;
+  int track_rows_ = 0;
   std::string pictures_dir_;
   std::vector<std::uint8_t> canvas_;  // RGB, sized at open(): no allocation per picture
   bool write_pictures_ = false;

@@ -141,6 +141,10 @@ fw::AppConfig flight_app_config(const Scenario& scenario, const fw::AppConfig& b
   config.camera_rate_hz = scenario.camera.fps_hz;
   config.detector.camera_fov_diag_deg = scenario.camera.fov_diag_deg;
   config.navigation_enabled = true;
+  // The campaign measures the frontal detector and the avoidance; the
+  // moving-obstacle tasks (measured on the intruder sets) would add about
+  // 9 ms a frame to every flight.
+  config.motion_enabled = false;
   config.navigator.path.cruise_speed_mps = static_cast<float>(scenario.cruise_speed_mps);
   config.navigator.avoidance.forward_speed_mps = static_cast<float>(scenario.cruise_speed_mps);
   // Every task runs every tick whatever the host's speed (determinism);

@@ -1,5 +1,6 @@
 // loom_sim: the host tools over the firmware app and the simulation port.
-//   loom_sim                      the demo: render an approach, replay it, report
+//   loom_sim [--out DIR]          the demo: a closed-loop flight around an obstacle (host_sim/scenarios/demo.scn)
+//   loom_sim detect-demo          render an approach, replay it, report the detection
 //   loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures] [detector options]
 //   loom_sim approach --out DIR [--width --height --fps --speed --start --end --motion ...]
 //   loom_sim bench [--data DIR] [--frames N]
@@ -19,6 +20,9 @@
 #include "host_sim/fly_command.hpp"
 #include "host_sim/replay.hpp"
 
+#ifndef LOOM_SCENARIO_DIR
+#define LOOM_SCENARIO_DIR "host_sim/scenarios"
+#endif
 #ifndef LOOM_DEFAULT_DATA_DIR
 #define LOOM_DEFAULT_DATA_DIR ""
 #endif
@@ -28,7 +32,8 @@ namespace {
 void usage() {
   std::printf(
       "usage:\n"
-      "  loom_sim                          demo: render a synthetic approach, replay it, report the detection\n"
+      "  loom_sim [--out DIR]              demo: a closed-loop flight around an obstacle, with its plots\n"
+      "  loom_sim detect-demo              render a synthetic approach, replay it, report the detection\n"
       "  loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures]\n"
       "  loom_sim approach --out DIR [--width PX --height PX --fps HZ --speed MPS --start M --end M\n"
       "                    --motion approach|recede|static|lateral|yaw --texture NAME --noise SIGMA --seed N]\n"
@@ -43,6 +48,26 @@ void usage() {
       "  --area-threshold A --size-threshold S --camera-fov-deg D (diagonal field of view of the camera)\n"
       "data: --data DIR (default %s)\n",
       LOOM_DEFAULT_DATA_DIR);
+}
+
+// The demo: one closed-loop flight around a person-sized panel
+// (host_sim/scenarios/demo.scn), its records and plots in --out (default
+// ./loom-demo-flight).
+int run_flight_demo(const loom::sim::CliArgs& args) {
+  const std::string scenario = std::string(LOOM_SCENARIO_DIR) + "/demo.scn";
+  const std::string out = args.get("--out", "loom-demo-flight");
+  std::string seed = args.get("--seed", "1");
+  std::string words[] = {"loom_sim", "fly", "--scenario", scenario, "--out", out, "--seed", seed};
+  char* argv[sizeof words / sizeof words[0]];
+  for (std::size_t i = 0; i < sizeof words / sizeof words[0]; ++i) argv[i] = words[i].data();
+  const loom::sim::CliArgs fly_args(static_cast<int>(sizeof argv / sizeof argv[0]), argv, 2);
+  std::printf("demo: the firmware app flies %s in closed loop (renderer, vehicle model, autopilot link)\n",
+              scenario.c_str());
+  const int rc = loom::sim::run_fly_command(fly_args, LOOM_DEFAULT_DATA_DIR);
+  if (rc == 0 || rc == 3)
+    std::printf("plots: %s/top.svg %s/front.svg %s/side.svg; trajectory %s/trajectory.csv; events %s/events.log\n",
+                out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+  return rc;
 }
 
 int run_replay_command(const loom::sim::CliArgs& args) {
@@ -82,7 +107,8 @@ int main(int argc, char** argv) {
     usage();
     return 0;
   }
-  if (std::strcmp(command, "") == 0) return loom::sim::run_demo(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "") == 0) return run_flight_demo(args);
+  if (std::strcmp(command, "detect-demo") == 0) return loom::sim::run_demo(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "replay") == 0) return run_replay_command(args);
   if (std::strcmp(command, "approach") == 0) return loom::sim::run_approach_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "campaign") == 0) return loom::sim::run_campaign_command(args, LOOM_DEFAULT_DATA_DIR);

@@ -1,6 +1,8 @@
 // See motion_eval_command.hpp.
 #include "host_sim/motion_eval_command.hpp"
 
+#include "host_sim/replay.hpp"
+
 #include <dirent.h>
 #include <sys/stat.h>
 
@@ -158,7 +160,7 @@ int run_motion_eval_scoring(const std::string& recording_dir, const std::string&
 
 int run_motion_eval_command(const CliArgs& args) {
   static const char* const kKnown[] = {"--recording", "--out", "--iou-threshold", "--min-size-px", "--max-gap-frames",
-                                       nullptr};
+                                       "--fps", "--score-only", nullptr};
   const std::string unknown = args.first_unknown(kKnown);
   const std::string recording = args.get("--recording", "");
   const std::string out = args.get("--out", "");
@@ -173,6 +175,36 @@ int run_motion_eval_command(const CliArgs& args) {
                                   : "needs --recording DIR --out OUT; --iou-threshold in (0, 1], --min-size-px >= 0, "
                                     "--max-gap-frames >= 1");
     return 2;
+  }
+  // The replay through the firmware app (its motion and tracking tasks
+  // write OUT/tracks.csv), one per sequence of a set, then the scores.
+  if (!args.has("--score-only")) {
+    std::vector<std::string> sequences = sequence_folders(recording);
+    const bool is_set = !sequences.empty();
+    if (!is_set) sequences.emplace_back("");
+    ::mkdir(out.c_str(), 0755);
+    double detect_sum = 0, motion_sum = 0, motion_p90_max = 0;
+    for (const std::string& seq : sequences) {
+      ReplayOptions options;
+      options.recording_dir = is_set ? recording + "/" + seq : recording;
+      options.out_dir = is_set ? out + "/" + seq : out;
+      options.write_pictures = false;
+      options.report = nullptr;
+      options.frame_rate_hz = args.get_double("--fps", options.frame_rate_hz);
+      ReplaySummary summary;
+      std::string error;
+      if (!run_replay(options, &summary, &error)) {
+        std::fprintf(stderr, "loom_sim motion-eval: replay of %s: %s\n", options.recording_dir.c_str(), error.c_str());
+        return 1;
+      }
+      detect_sum += summary.detect_median_ms;
+      motion_sum += summary.motion_track_median_ms;
+      motion_p90_max = std::max(motion_p90_max, summary.motion_track_p90_ms);
+    }
+    const double n = double(sequences.size());
+    std::printf("replayed %zu sequence(s): frontal detect median %.2f ms; motion+track median %.2f ms, p90 up to %.2f ms "
+                "(per sequence, averaged)\n",
+                sequences.size(), detect_sum / n, motion_sum / n, motion_p90_max);
   }
   return run_motion_eval_scoring(recording, out, config);
 }

@@ -1,5 +1,8 @@
 #include "host_sim/replay.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include "firmware/budget_report.hpp"
 #include "firmware/detection_app.hpp"
 #include "hal/sim/host_clock.hpp"
@@ -8,6 +11,15 @@
 #include "host_sim/csv_detection_sink.hpp"
 
 namespace loom::sim {
+namespace {
+// The q-quantile (nearest rank) of *values (sorted in place); 0 when empty.
+double median_of(std::vector<double>* values, double q) {
+  if (values->empty()) return 0.0;
+  std::sort(values->begin(), values->end());
+  const auto i = static_cast<std::size_t>(q * double(values->size() - 1) + 0.5);
+  return (*values)[std::min(i, values->size() - 1)];
+}
+}  // namespace
 
 bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::string* error) {
   RecordedCamera camera;
@@ -49,10 +61,28 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
     app.print_memory_map(options.report);
   }
   const auto period_us = static_cast<std::int64_t>(1e6 / config.camera_rate_hz + 0.5);
+  // Per-frame task times (host timer) for the median / p90 report.
+  const fw::Scheduler& scheduler = app.scheduler();
+  const int detect_task = scheduler.find_task("detect");
+  const int motion_task = scheduler.find_task("motion");
+  const int track_task = scheduler.find_task("track");
+  std::vector<double> detect_ms, motion_track_ms;
   while (!app.end_of_stream()) {
+    const std::uint32_t runs_before = detect_task >= 0 ? scheduler.task_stats(std::size_t(detect_task)).runs : 0;
+    const std::uint32_t frames_before = app.counters().motion_frames;
     app.tick();
     schedule_clock.advance_us(period_us);
+    if (detect_task >= 0 && scheduler.task_stats(std::size_t(detect_task)).runs != runs_before)
+      detect_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(detect_task)).last_time_us));
+    if (motion_task >= 0 && track_task >= 0 && app.counters().motion_frames != frames_before)
+      motion_track_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(motion_task)).last_time_us +
+                                              scheduler.task_stats(std::size_t(track_task)).last_time_us));
   }
+  summary->detect_median_ms = median_of(&detect_ms, 0.5);
+  summary->detect_p90_ms = median_of(&detect_ms, 0.9);
+  summary->motion_track_median_ms = median_of(&motion_track_ms, 0.5);
+  summary->motion_track_p90_ms = median_of(&motion_track_ms, 0.9);
+  summary->track_rows = sink.track_rows();
   sink.close();
   autopilot.write_csv((options.out_dir + "/commands.csv").c_str());
 
@@ -76,6 +106,11 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
                  summary->frames, summary->evaluated, summary->obstacle_frames, summary->hover_frames,
                  summary->camera_errors, c.frames_dropped_busy, c.stale_hovers, summary->pictures,
                  summary->first_obstacle_frame);
+    std::fprintf(options.report,
+                 "timing per frame (host): detect median %.2f ms p90 %.2f ms; motion+track median %.2f ms p90 %.2f ms "
+                 "(%u motion frames, %u without a background model); tracks.csv rows=%d\n",
+                 summary->detect_median_ms, summary->detect_p90_ms, summary->motion_track_median_ms,
+                 summary->motion_track_p90_ms, c.motion_frames, c.motion_failures, summary->track_rows);
   }
   if (sink.write_errors() > 0) {
     *error = "some output could not be written";

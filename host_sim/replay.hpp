@@ -30,6 +30,9 @@ struct ReplaySummary {
   int camera_errors = 0;
   int pictures = 0;
   std::size_t startup_bytes = 0;
+  int track_rows = 0;                 // rows written to OUT/tracks.csv
+  double detect_median_ms = 0, detect_p90_ms = 0;              // the frontal detector's task, host timer
+  double motion_track_median_ms = 0, motion_track_p90_ms = 0;  // motion detection + tracking tasks
   unsigned detect_overruns = 0;
 };
 
