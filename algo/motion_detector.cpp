@@ -526,7 +526,11 @@ void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d
   d->clusters = root_count;
   const int keep = std::min(root_count, cap::kMaxMotionClusters);
   d->clusters_dropped = root_count - keep;
-  std::stable_sort(roots, roots + root_count, [&](int a, int b) { return sums[a].count > sums[b].count; });
+  // std::sort with an index tie-break: the same order as a stable sort, without
+  // std::stable_sort's temporary heap buffer.
+  std::sort(roots, roots + root_count, [&](int a, int b) {
+    return sums[a].count != sums[b].count ? sums[a].count > sums[b].count : a < b;
+  });
   const float sqrt_t = static_cast<float>(std::sqrt(std::max(config_.motion_difference_threshold_px2, 1e-12)));
   for (int k = 0; k < keep; ++k) {
     const ClusterSum& s = sums[roots[k]];
