@@ -39,7 +39,8 @@ bool config_valid(const MotionDetectorConfig& c) {
          c.lk_max_level >= 0 && c.lk_max_level <= 7 && c.lk_max_iterations >= 1 && c.lk_epsilon_px > 0 &&
          c.forward_backward_max_px > 0 && c.lk_min_eigen_threshold >= 0 && c.moving_min_eigen_threshold >= 0 && c.b_threshold >= 1 && c.b_threshold <= 254 &&
          c.candidate_cell_fraction_of_width > 0 && c.motion_difference_threshold_px2 >= 0 &&
-         c.cluster_link_fraction_of_width > 0 && c.min_cluster_points >= 1 && c.min_cluster_mean_residual_px >= 0 && c.changed_cell_min_fraction >= 0 && c.changed_cell_min_fraction <= 1 &&
+         c.cluster_link_fraction_of_width > 0 && c.min_cluster_points >= 1 && c.min_cluster_side_cells >= 0 && c.moving_lk_window_px >= 5 &&
+         c.moving_lk_window_px <= c.lk_window_px && c.min_cluster_mean_residual_px >= 0 && c.changed_cell_min_fraction >= 0 && c.changed_cell_min_fraction <= 1 &&
          c.fit.min_inliers >= 4;
 }
 
@@ -173,6 +174,7 @@ bool MotionDetector::init(const MotionDetectorConfig& config, int width_px, int 
   config_ = config;
   config_.max_corners = std::min(config.max_corners, cap::kMaxFlowPoints);
   if (config_.lk_window_px % 2 == 0) ++config_.lk_window_px;
+  if (config_.moving_lk_window_px % 2 == 0) ++config_.moving_lk_window_px;
   width_px_ = width_px;
   height_px_ = height_px;
   b_level_ = level_for_processing(config_, width_px, height_px, &b_width_px_, &b_height_px_);
@@ -224,6 +226,7 @@ void MotionDetector::reset() {
   last_t_s_ = 0;
   have_g_tm1_ = have_g_t_ = false;
   g_tm1_ = g_t_ = Homography{};
+  b_fresh_ = false;
 }
 
 GreyImageView MotionDetector::frame_view(int age) const {
@@ -240,9 +243,9 @@ void MotionDetector::build_pyramid(const GreyImageView& frame, Pyramid* pyramid)
 }
 
 int MotionDetector::track(const Pyramid& a, const Pyramid& b, const Point2f* from, int n, Point2f* to,
-                          std::uint8_t* ok, double min_eigen) {
+                          std::uint8_t* ok, double min_eigen, int window_px) {
   if (n <= 0) return 0;
-  const cv::Size win(config_.lk_window_px, config_.lk_window_px);
+  const cv::Size win(window_px, window_px);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, config_.lk_max_iterations,
                                   config_.lk_epsilon_px);
   cv::Mat from_mat = points_mat(from, n), to_mat = points_mat(to, n), back_mat = points_mat(back_, n);
@@ -284,7 +287,7 @@ MotionFrameStatus MotionDetector::fit_background(MotionDiagnostics* d) {
   corner_tracks_.resize(std::size_t(n));
   corner_ok_.resize(std::size_t(n));
   d->tracked = track(prev, cur, corners_.data(), n, corner_tracks_.data(), corner_ok_.data(),
-                     config_.lk_min_eigen_threshold);
+                     config_.lk_min_eigen_threshold, config_.lk_window_px);
   if (d->tracked < config_.fit.min_inliers) return MotionFrameStatus::kTooFewTracks;
   fit_src_.clear();
   fit_dst_.clear();
@@ -408,7 +411,8 @@ void MotionDetector::detect_moving(double dt_s, MotionDiagnostics* d, MotionDete
   // b.ii: L_t by LK on the appearance images F_{t-1} -> F_t.
   moving_to_.resize(std::size_t(n));
   d->candidates_tracked = track(pyramids_[1 - newest_pyramid_], pyramids_[newest_pyramid_], moving_from_.data(), n,
-                                moving_to_.data(), moving_ok_, config_.moving_min_eigen_threshold);
+                                moving_to_.data(), moving_ok_, config_.moving_min_eigen_threshold,
+                                config_.moving_lk_window_px);
   prune(g_t_, moving_from_.data(), moving_to_.data(), moving_ok_, n);
   d->moving_points = static_cast<int>(kept_from_.size());
   cluster(true, dt_s, d, out);
@@ -540,6 +544,10 @@ void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d
       continue;
     }
     const float bx0 = s.min_x, by0 = s.min_y, bx1 = s.max_x, by1 = s.max_y;
+    if (std::min(bx1 - bx0, by1 - by0) + 1.0f < static_cast<float>(config_.min_cluster_side_cells * cell_px_)) {
+      ++d->clusters_thin;
+      continue;
+    }
     // From F_{t-1} to F_t by the cluster's mean LK motion; pixel centres at
     // integers, so a box spanning pixels x0..x1 is [x0 - 1/2, x1 + 1/2].
     const float mx = s.dx * inv, my = s.dy * inv;
@@ -559,11 +567,31 @@ void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d
   }
 }
 
+double MotionDetector::changed_fraction(const BoundingBox& box_input_px) const {
+  if (!initialised_ || !b_fresh_) return -1.0;
+  // Input pixel centres at integers: the box [x0, x1) covers the pixels
+  // whose centres lie in it; at the processing level the same in 2^-l.
+  const float inv = 1.0f / b_scale_;
+  const int x0 = std::max(0, static_cast<int>(std::ceil(box_input_px.min_x * inv - 0.5f)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil(box_input_px.min_y * inv - 0.5f)));
+  const int x1 = std::min(b_width_px_, static_cast<int>(std::ceil(box_input_px.max_x * inv - 0.5f)));
+  const int y1 = std::min(b_height_px_, static_cast<int>(std::ceil(box_input_px.max_y * inv - 0.5f)));
+  if (!(x1 > x0 && y1 > y0)) return 0.0;
+  const int thr = config_.b_threshold;
+  long changed = 0;
+  for (int y = y0; y < y1; ++y) {
+    const std::uint8_t* row = b_.row(y);
+    for (int x = x0; x < x1; ++x) changed += row[x] > thr;
+  }
+  return static_cast<double>(changed) / (static_cast<double>(x1 - x0) * static_cast<double>(y1 - y0));
+}
+
 MotionFrameStatus MotionDetector::process(const GreyImageView& frame, double t_s, MotionDetections* out,
                                           MotionDiagnostics* diagnostics, ForeignCallObserver* observer) {
   MotionDiagnostics local;
   MotionDiagnostics* d = diagnostics != nullptr ? diagnostics : &local;
   *d = MotionDiagnostics{};
+  b_fresh_ = false;
   if (out != nullptr) out->clear();
   auto finish = [&](MotionFrameStatus s) {
     d->status = s;
@@ -613,6 +641,7 @@ MotionFrameStatus MotionDetector::process(const GreyImageView& frame, double t_s
   const BackgroundSubtractionBuffers buffers{warped_, warped_valid_, valid_};
   if (!background_subtracted(frame_view(2), frame_view(1), frame_view(0), g_tm1_, g_t_, buffers, b_))
     return finish(MotionFrameStatus::kPreviousFitFailed);  // G_{t-1} singular: no usable B
+  b_fresh_ = true;
   detect_moving(dt_s, d, out);
   return finish(MotionFrameStatus::kOk);
 }

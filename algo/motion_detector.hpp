@@ -30,7 +30,12 @@
 //    regions (whole objects, not just their corners), moved from F_{t-1} to
 //    F_t by the cluster's mean LK motion, so it describes F_t. A cluster is
 //    kept with at least min_cluster_points points whose mean residual
-//    motion is at least min_cluster_mean_residual_px.
+//    motion is at least min_cluster_mean_residual_px, and whose box is at
+//    least min_cluster_side_cells cells on its shorter side (a line of
+//    points is an edge's residue).
+//  - changed_fraction(box): the share of B above b_threshold under a box,
+//    for callers that want evidence of motion where a track is predicted
+//    (the seed's "correct the miss-detection" by the Kalman output).
 //  - Everything after the image pyramid runs on the pyramid level at most
 //    processing_max_width_px wide (the input itself up to 320 px); the boxes
 //    are scaled back to the input's pixels.
@@ -125,6 +130,11 @@ struct MotionDetectorConfig {
   // straight edge LK slides along it and the motion difference is
   // spurious. On vtest_a any value from 1e-4 to 3e-3 scores the same.
   double moving_min_eigen_threshold = 1e-3;
+  // LK window (px, odd) for those points. Smaller windows follow small
+  // objects rather than the background around them (7 px: rendered set
+  // recall 0.644 -> 0.696) but track walkers' limbs and clothing noisily
+  // (vtest_a precision 0.861 -> 0.769); the background's window is kept.
+  int moving_lk_window_px = 15;
   // --- b.iii: pruning by motion difference. ---
   // T in ||g_t - L_t||^2 > T (px^2 per frame^2, in pixels of the
   // processing level). sqrt(T) = 1 px/frame is
@@ -142,6 +152,13 @@ struct MotionDetectorConfig {
   double cluster_link_fraction_of_width = 0.01;
   // A cluster with fewer points is noise (one wrong LK track is one point).
   int min_cluster_points = 3;
+  // A cluster whose box is thinner than this many candidate cells (4 px at
+  // 320) on its shorter side is a line of points with no changed region of
+  // B under it: the residue of an edge (a horizon, a roof line) that LK
+  // slides along, not an object. One cell: vtest_a precision 0.855 -> 0.861
+  // at the same recall; on the rendered static scenes it removed 6 of 13
+  // false tracks before the renderer's horizon was antialiased.
+  double min_cluster_side_cells = 1.0;
   // A cluster is reported when its mean residual motion |mean(L_t - g_t)|
   // is at least this (px/frame at the processing level, like T): a moving object's points move together,
   // while points left over by misregistered edges have residuals that
@@ -198,6 +215,7 @@ struct MotionDiagnostics {
   int clusters = 0;            // with at least min_cluster_points
   int clusters_dropped = 0;    // beyond cap::kMaxMotionClusters (the smallest)
   int clusters_incoherent = 0; // mean residual under min_cluster_mean_residual_px
+  int clusters_thin = 0;       // shorter side under min_cluster_side_cells
   int changed_pixels = 0;      // of B_{t-1} above b_threshold
 };
 
@@ -244,6 +262,13 @@ class MotionDetector {
   // the processing level.
   GreyImageView background_subtracted_image() const { return b_.view(); }
   int processing_level() const { return b_level_; }
+  // Evidence of motion under a box (input pixels, F_t; e.g. a coasting
+  // track's prediction): the share of its pixels where this frame's
+  // B_{t-1} exceeds b_threshold, in [0, 1]. B describes F_{t-1}, so the
+  // box is read one frame early, which is within a pixel or two for the
+  // objects this detects. -1 when this frame computed no B (warm-up, a
+  // failed fit): no evidence either way. 0 for a box outside the image.
+  double changed_fraction(const BoundingBox& box_input_px) const;
   // OpenCV pyramid levels that were not built in the arena (should stay 0).
   std::uint32_t pyramid_reallocations() const { return pyramid_reallocations_; }
 
@@ -265,7 +290,7 @@ class MotionDetector {
   // LK from pyramid a to b for `n` points, then back; writes the forward
   // positions and whether each passed both directions and the check.
   int track(const Pyramid& a, const Pyramid& b, const Point2f* from, int n, Point2f* to, std::uint8_t* ok,
-            double min_eigen);
+            double min_eigen, int window_px);
   MotionFrameStatus fit_background(MotionDiagnostics* d);
   void find_candidates(MotionDiagnostics* d);
   void link_changed_cells();
@@ -299,6 +324,7 @@ class MotionDetector {
   double last_t_s_ = 0;
   bool have_g_tm1_ = false, have_g_t_ = false;
   Homography g_tm1_, g_t_;
+  bool b_fresh_ = false;  // b_ was computed by the last process() call
 
   MutableGreyImage b_{}, warped_{}, warped_valid_{}, valid_{};
 

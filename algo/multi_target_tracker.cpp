@@ -300,6 +300,8 @@ void MultiTargetTracker::report(TrackReports* out) const {
     r.vy_pxps = static_cast<float>(x(5));
     r.expansion_rate_per_s = static_cast<float>(t.filter.expansion_rate_per_s());
     r.time_to_contact_s = static_cast<float>(t.filter.time_to_contact_s());
+    const BoxCovariance& p = t.filter.covariance();
+    r.centre_std_px = static_cast<float>(std::sqrt(0.5 * (p(0, 0) + p(1, 1))));
     r.hits = t.hits;
     r.misses = t.misses;
     r.age_frames = t.age_frames;

@@ -84,6 +84,9 @@ struct TrackReport {
   float vx_pxps = 0, vy_pxps = 0;                  // image velocity of the centre
   float expansion_rate_per_s = 0;                  // d ln sqrt(w h) / dt
   float time_to_contact_s = -1;                    // 1 / expansion rate when > 0, else -1
+  // Standard deviation of the centre (px, the filter's covariance, RMS of x
+  // and y): how far a coasting prediction may be off.
+  float centre_std_px = 0;
   int hits = 0;        // frames with an associated detection, since birth
   int misses = 0;      // consecutive frames without one (0 when updated this frame)
   int age_frames = 0;  // frames since birth, the birth frame counting 1

@@ -32,6 +32,14 @@ constexpr int kMinFramesInView = 10;
 constexpr double kSizeMarginLow = 1.25;
 constexpr double kSizeMarginHigh = 0.8;
 
+// Camera height above the ground, distance of the backdrop and forward
+// speed (see make_intruder_sequence): far background, moderate translation.
+constexpr double kAltitudeMin_m = 30.0;
+constexpr double kAltitudeMax_m = 80.0;
+constexpr double kBackdropDistanceMin_m = 150.0;
+constexpr double kBackdropDistanceMax_m = 300.0;
+constexpr double kMaxForwardSpeed_mps = 0.8;
+
 // Independent streams: the static variant draws the same camera and background.
 constexpr std::uint64_t kCameraStream = 0x43414D455241ull;
 constexpr std::uint64_t kObjectStream = 0x4F424A454354ull;
@@ -145,8 +153,15 @@ IntruderObject draw_object(const IntruderSequence& sequence, const PinholeCamera
 
   double t_a = 0.0;
   double t_b = duration_s;
-  ImagePoint pixel_a{rng->uniform(0.2, 0.8) * w, rng->uniform(0.25, 0.75) * h};
-  ImagePoint pixel_b{rng->uniform(0.25, 0.75) * w, rng->uniform(0.3, 0.7) * h};
+  // Approaching and receding objects also move across the image (from one
+  // side's third to the other's over the clip): the detector finds objects
+  // by their motion against the background (seed 001), and a head-on
+  // approach that stays put in the image is the expansion detector's case
+  // (seed 000), not this set's.
+  const bool left_to_right = rng->uniform01() < 0.5;
+  const double x_a = rng->uniform(0.1, 0.35), x_b = rng->uniform(0.65, 0.9);
+  ImagePoint pixel_a{(left_to_right ? x_a : 1.0 - x_a) * w, rng->uniform(0.25, 0.75) * h};
+  ImagePoint pixel_b{(left_to_right ? x_b : 1.0 - x_b) * w, rng->uniform(0.3, 0.7) * h};
   double depth_a = rng->uniform(0.65, 0.95) * far_m;
   double depth_b = rng->uniform(1.05, 1.5) * near_m;
   if (object.motion == IntruderMotion::kReceding) {
@@ -324,10 +339,17 @@ bool make_intruder_sequence(const IntruderSetSpec& spec, int index, IntruderSequ
 
   SeededRandom rng(mix_seed(sequence_seed, kCameraStream));
   CameraPath& path = s.camera;
-  path.z_m = draw_law(&rng, 0.0, 0.0, 0.25);
-  path.z_m.rate = rng.uniform(0.0, 2.5);  // forward flight
-  path.x_m = draw_law(&rng, 0.0, 0.8, 0.4);
-  path.y_m = draw_law(&rng, 0.0, 0.15, 0.2);
+  // Slow forward flight with little drift and sway: the camera is high
+  // above the ground (kAltitude*) and the backdrop far (kBackdropDistance*),
+  // so its translation moves the background by a few hundredths of a pixel
+  // a frame more than its rotation does and the background's image motion
+  // is one homography, as seed 001 assumes (docs/moving-obstacles.md,
+  // "Rendered intruder set"). The rotations (pan, tilt, roll) are as large
+  // as before: they are a homography at any depth.
+  path.z_m = draw_law(&rng, 0.0, 0.0, 0.1);
+  path.z_m.rate = rng.uniform(0.0, kMaxForwardSpeed_mps);  // forward flight
+  path.x_m = draw_law(&rng, 0.0, 0.25, 0.1);
+  path.y_m = draw_law(&rng, 0.0, 0.05, 0.05);
   // Pan limited so it stays within about +-35 deg of the backdrop's normal.
   path.pan_rad = draw_law(&rng, rng.uniform(-10.0, 10.0) * kRadPerDeg, std::min(8.0, 25.0 / duration_s) * kRadPerDeg,
                           5.0 * kRadPerDeg);
@@ -341,13 +363,17 @@ bool make_intruder_sequence(const IntruderSetSpec& spec, int index, IntruderSequ
     lowest_camera_y_m = std::max(lowest_camera_y_m, p.y);
     furthest_camera_z_m = std::max(furthest_camera_z_m, p.z);
   }
-  s.ground_y_m = lowest_camera_y_m + rng.uniform(2.0, 6.0);
+  const double altitude_m = rng.uniform(kAltitudeMin_m, kAltitudeMax_m);
+  s.ground_y_m = lowest_camera_y_m + altitude_m;
   const double farthest_object_m = camera.focal_px * 0.8 / (spec.min_object_px * kSizeMarginLow);
-  s.backdrop_z_m = std::max(rng.uniform(30.0, 60.0), furthest_camera_z_m + farthest_object_m + 10.0);
+  s.backdrop_z_m = std::max(rng.uniform(kBackdropDistanceMin_m, kBackdropDistanceMax_m),
+                            furthest_camera_z_m + farthest_object_m + 10.0);
   s.ground_texture = pick(&rng, kGroundTextures);
   s.backdrop_texture = pick(&rng, kBackdropTextures);
-  s.ground_tile_m = rng.uniform(16.0, 32.0);
-  s.backdrop_tile_m = rng.uniform(20.0, 40.0);
+  // Tiles grow with the distance so that the far surfaces keep about one
+  // texel a pixel (texture detail, hence corners for the background fit).
+  s.ground_tile_m = altitude_m * rng.uniform(2.0, 4.0);
+  s.backdrop_tile_m = s.backdrop_z_m * rng.uniform(2.0, 4.0);
   s.brightness_gain = rng.uniform(0.85, 1.15);
 
   SeededRandom object_rng(mix_seed(sequence_seed, kObjectStream));
@@ -480,29 +506,37 @@ bool IntruderScene::render(int frame_index, const MutableGreyImage& out, Intrude
     for (int x = 0; x < spec.width_px; ++x) {
       const Vec3 d = add(row_ray, scale(per_column, x));
       const double length2 = d.x * d.x + d.y * d.y + d.z * d.z;
-      // Background: the nearer of the ground and the backdrop.
+      // Background: the backdrop above the ground line, the ground below
+      // it, blended by the backdrop's coverage of the pixel at the horizon
+      // (the line where they meet), so that the horizon is antialiased like
+      // every other edge: a hard step there crawls along the line as the
+      // camera moves and is change a detector would rightly see.
       double background = backdrop.mean();
       double t_background = std::numeric_limits<double>::infinity();
+      double backdrop_cover = d.y > kMinRayComponent ? 0.0 : 1.0;
       if (d.z > kMinRayComponent) {
         const double t = (sequence_.backdrop_z_m - eye.z) / d.z;
         const double footprint_m = t * length2 * inv_f / d.z;
-        t_background = t;
-        // Upright, its bottom edge on the ground line, centred on x = 0.
-        background = backdrop.sample(0.5 + (eye.x + t * d.x) * backdrop_texels_per_m / backdrop.width_px(),
-                                     1.0 + (eye.y + t * d.y - sequence_.ground_y_m) * backdrop_texels_per_m /
-                                               backdrop.height_px(),
-                                     footprint_m * backdrop_texels_per_m, TextureWrap::kMirror);
-      }
-      if (d.y > kMinRayComponent) {
-        const double t = (sequence_.ground_y_m - eye.y) / d.y;
-        if (t < t_background) {
+        const double hit_y_m = eye.y + t * d.y;
+        backdrop_cover = d.y > kMinRayComponent ? coverage(sequence_.ground_y_m - hit_y_m, footprint_m) : 1.0;
+        if (backdrop_cover > 0.0) {
           t_background = t;
-          // Geometric mean of the pixel's footprint across and along the ray.
-          const double footprint_m = t * length2 * inv_f / std::sqrt(d.y * std::sqrt(length2));
-          background = ground.sample((eye.x + t * d.x) * ground_texels_per_m / ground.width_px(),
-                                     (eye.z + t * d.z) * ground_texels_per_m / ground.height_px(),
-                                     footprint_m * ground_texels_per_m, TextureWrap::kMirror);
+          // Upright, its bottom edge on the ground line, centred on x = 0.
+          background = backdrop.sample(0.5 + (eye.x + t * d.x) * backdrop_texels_per_m / backdrop.width_px(),
+                                       1.0 + (hit_y_m - sequence_.ground_y_m) * backdrop_texels_per_m /
+                                                 backdrop.height_px(),
+                                       footprint_m * backdrop_texels_per_m, TextureWrap::kMirror);
         }
+      }
+      if (d.y > kMinRayComponent && backdrop_cover < 1.0) {
+        const double t = (sequence_.ground_y_m - eye.y) / d.y;
+        t_background = std::min(t_background, t);
+        // Geometric mean of the pixel's footprint across and along the ray.
+        const double footprint_m = t * length2 * inv_f / std::sqrt(d.y * std::sqrt(length2));
+        const double on_ground = ground.sample((eye.x + t * d.x) * ground_texels_per_m / ground.width_px(),
+                                               (eye.z + t * d.z) * ground_texels_per_m / ground.height_px(),
+                                               footprint_m * ground_texels_per_m, TextureWrap::kMirror);
+        background = backdrop_cover * background + (1.0 - backdrop_cover) * on_ground;
       }
       Layer layers[1 + kMaxIntruders];
       int layer_count = 0;

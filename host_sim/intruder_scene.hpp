@@ -4,23 +4,26 @@
 // object's visible extent.
 //
 // The world (metres; x right, y down, z forward, the camera's axes at rest):
-//   - a ground plane y = ground_y_m below the camera's start (aerial photo,
-//     mirrored tiling) and a vertical backdrop plane z = backdrop_z_m (a
-//     building or poster photo): the near ground and the far backdrop move
-//     at different image speeds as the camera translates, so the background
-//     has mild parallax, not a single homography;
+//   - a ground plane y = ground_y_m far below the camera (30-80 m; aerial
+//     photo, mirrored tiling) and a vertical backdrop plane z = backdrop_z_m
+//     far ahead (150-300 m; a building or poster photo), meeting at an
+//     antialiased horizon. Both are far compared with the camera's
+//     translation, so the background's image motion is one homography to a
+//     few hundredths of a pixel a frame: the assumption of seed 001's
+//     detector (docs/moving-obstacles.md, "Rendered intruder set");
 //   - optionally a pole: a tall vertical textured strip standing on the
 //     ground, nearer than some object's path, so that object is briefly
-//     occluded (and the pole itself has strong parallax: a static thing a
+//     occluded (the pole, a few metres away, has some parallax: a static thing a
 //     detector must not call moving);
 //   - 1 to 4 objects: fronto-parallel textured rectangles (0.3-0.8 m wide)
 //     moving in straight lines at constant velocity in the world. Each is
-//     made to cross the view, approach (grow) or recede (shrink); depths are
+//     made to cross the view, approach (grow) or recede (shrink), the last
+//     two also moving across the image; depths are
 //     drawn so that the unclipped projected box is 8 to 60 px on its longer
 //     side in every frame where any of it is in the image.
 // The camera's six degrees of freedom each follow offset + rate * t +
-// amplitude * sin(2 pi hz t + phase): forward flight with drift and sway,
-// pan (yaw), tilt and roll. Everything is drawn from SeededRandom streams of
+// amplitude * sin(2 pi hz t + phase): slow forward flight (<= 0.8 m/s) with
+// little drift and sway, pan (yaw), tilt and roll. Everything is drawn from SeededRandom streams of
 // (seed, sequence index), so the same seed gives the same bytes; the
 // static-scene variant (with_objects = false) draws the same camera and
 // background as its object variant and no objects.
@@ -70,7 +73,9 @@ struct IntruderSetSpec {
   int height_px = 240;
   double fov_diag_deg = kDefaultDiagonalFov_deg;
   double fps = 30.0;
-  int frames = 180;          // per sequence
+  // 3 s per sequence: an approaching or receding object crosses half the
+  // image over the clip (>= 1.5 px a frame at 320 px), see intruder_scene.cpp.
+  int frames = 90;           // per sequence
   std::uint32_t seed = 1;
   bool with_objects = true;  // false: the static-scene variant (no objects, empty truth)
   std::string textures_dir;  // "" or missing files: procedural textures

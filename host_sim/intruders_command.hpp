@@ -5,7 +5,7 @@
 //                      [--width W --height H] [--fps HZ] [--noise SIGMA] [--static] [--data DIR]
 // writes DIR/seq_00, DIR/seq_01, ... each a recording folder (frame_N.pgm,
 // timestamps.txt) with truth.csv (frame,x,y,w,h,id) and scene.txt.
-// Defaults: 12 sequences of 180 frames (2160 frames, 6 s each at 30 Hz) at
+// Defaults: 24 sequences of 90 frames (2160 frames, 3 s each at 30 Hz) at
 // 320x240; --height defaults to 3/4 of --width. --static renders the same
 // camera paths and backgrounds with no objects (truth.csv is its header only)
 // for the false-track check.
@@ -14,7 +14,7 @@
 
 namespace loom::sim {
 
-inline constexpr int kDefaultIntruderSequences = 12;
+inline constexpr int kDefaultIntruderSequences = 24;
 
 int run_intruders_command(const CliArgs& args, const char* default_data_dir);
 

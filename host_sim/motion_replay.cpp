@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -166,6 +167,17 @@ bool run_motion_replay(const std::string& recording_dir, const std::string& out_
     result->detections += static_cast<int>(detections->size());
     const long long id = static_cast<long long>(frame.source_id);
     for (const TrackReport& r : *reports) {
+      if (!r.updated && r.centre_std_px > config.coast_max_centre_std_rel * std::sqrt(r.w_px * r.h_px)) {
+        ++result->hidden_coasting_rows;
+        continue;
+      }
+      if (!r.updated && config.coast_min_changed_fraction > 0) {
+        const double evidence = detector->changed_fraction(r.box());
+        if (evidence >= 0 && evidence < config.coast_min_changed_fraction) {
+          ++result->hidden_coasting_rows;
+          continue;
+        }
+      }
       std::fprintf(tracks.get(), "%lld,%u,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%s\n", id, r.id,
                    (r.cx_px - r.w_px / 2) * back, (r.cy_px - r.h_px / 2) * back, r.w_px * back, r.h_px * back,
                    r.vx_pxps * back, r.vy_pxps * back, r.updated ? "confirmed" : "coasting");
@@ -194,9 +206,9 @@ std::string motion_replay_summary(const MotionReplayResult& r) {
   char line[512];
   std::snprintf(line, sizeof line,
                 "frames=%d %dx%d detect_ms=%.2f track_ms=%.3f total_ms=%.2f p95_ms=%.2f cpu_ms=%.2f detections=%d track_rows=%d "
-                "ok_frames=%d fit_failures=%d confirmations=%u pyramid_reallocations=%u",
+                "hidden_coasting_rows=%d ok_frames=%d fit_failures=%d confirmations=%u pyramid_reallocations=%u",
                 r.frames, r.width_px, r.height_px, r.median_detect_ms, r.median_track_ms, r.median_total_ms,
-                r.p95_total_ms, r.median_cpu_ms, r.detections, r.track_rows, r.status_counts[static_cast<int>(MotionFrameStatus::kOk)],
+                r.p95_total_ms, r.median_cpu_ms, r.detections, r.track_rows, r.hidden_coasting_rows, r.status_counts[static_cast<int>(MotionFrameStatus::kOk)],
                 r.status_counts[static_cast<int>(MotionFrameStatus::kBackgroundFitFailed)] +
                     r.status_counts[static_cast<int>(MotionFrameStatus::kTooFewCorners)] +
                     r.status_counts[static_cast<int>(MotionFrameStatus::kTooFewTracks)],

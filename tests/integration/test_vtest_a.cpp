@@ -3,7 +3,7 @@
 // default moving-object detector and tracker find the walkers: lenient
 // recall and precision (../shared/tools/score_tracks.py, copied in
 // host_sim/track_score) at least the floors below. The issue's target is
-// 0.9 for both; the defaults reach 0.860 / 0.829 (docs/moving-obstacles.md,
+// 0.9 for both; the defaults reach 0.844 / 0.880 (docs/moving-obstacles.md,
 // "Measured scores"), so the floors are what was reached minus a small
 // margin, not the target. The figures are computed by the run, here.
 // Skips, saying so, without the data; qemu and sanitizer runs replay the
@@ -27,12 +27,12 @@
 namespace {
 
 constexpr double kTarget = 0.9;
-// Reached by the defaults on the full sequence (0.860 / 0.829) minus 0.03.
-constexpr double kRecallFloor = 0.83;
-constexpr double kPrecisionFloor = 0.80;
-// On the first 120 frames (reduced runs: 0.909 / 0.689 reached), minus 0.05.
+// Reached by the defaults on the full sequence (0.844 / 0.880) minus 0.03.
+constexpr double kRecallFloor = 0.814;
+constexpr double kPrecisionFloor = 0.85;
+// On the first 120 frames (reduced runs: 0.904 / 0.713 reached), minus 0.05.
 constexpr double kReducedRecallFloor = 0.85;
-constexpr double kReducedPrecisionFloor = 0.64;
+constexpr double kReducedPrecisionFloor = 0.65;
 
 bool exists(const std::string& path) {
   struct stat st{};
@@ -80,6 +80,9 @@ TEST_CASE("the default motion detector and tracker find the walkers of vtest_a (
   CHECK(ok >= run.frames - 2);
   CHECK(run.pyramid_reallocations == 0);
   CHECK(run.tracker.refused_births == 0);
+  // Coasting rows without change in B under the prediction are not written
+  // (MotionReplayConfig::coast_min_changed_fraction): some are held back.
+  CHECK(run.hidden_coasting_rows > 0);
   if (reduced) {
     CHECK(score.lenient_recall >= kReducedRecallFloor);
     CHECK(score.lenient_precision >= kReducedPrecisionFloor);

@@ -185,6 +185,55 @@ TEST_CASE("a patch moving over a translating textured background is detected the
   CHECK(f.detector->pyramid_reallocations() == 0);
 }
 
+TEST_CASE("a line of moving points thinner than one candidate cell gives no box; a 2-D cluster does") {
+  MotionDetectorConfig config;
+  Fixture f(320, 240, config);
+  const Homography g;  // a still camera
+  std::vector<Point2f> from, to;
+  for (int i = 0; i < 8; ++i) {  // 8 points on one row, 2 px apart, 3 px a frame: an edge's residue
+    from.push_back(Point2f{40.0f + 2.0f * i, 60.0f});
+    to.push_back(Point2f{43.0f + 2.0f * i, 60.0f});
+  }
+  MotionDetections out;
+  MotionDiagnostics diag;
+  CHECK(f.detector->prune_and_cluster(Span<const Point2f>(from.data(), from.size()),
+                                      Span<const Point2f>(to.data(), to.size()), g, 1.0 / 30.0, &out, &diag) == 0);
+  CHECK(diag.clusters_thin == 1);
+  from.clear();
+  to.clear();
+  for (int i = 0; i < 9; ++i) {  // a 3 x 3 block of points 2 px apart (5 px square), the same motion
+    from.push_back(Point2f{40.0f + 2.0f * static_cast<float>(i % 3), 60.0f + 2.0f * static_cast<float>(i / 3)});
+    to.push_back(Point2f{from.back().x + 3.0f, from.back().y});
+  }
+  CHECK(f.detector->prune_and_cluster(Span<const Point2f>(from.data(), from.size()),
+                                      Span<const Point2f>(to.data(), to.size()), g, 1.0 / 30.0, &out, &diag) == 1);
+  CHECK(diag.clusters_thin == 0);
+}
+
+TEST_CASE("the changed share of B under a box is high on the moving patch, low elsewhere, -1 without a B") {
+  constexpr int kW = 192, kH = 144;
+  Fixture f(kW, kH);
+  const BoundingBox anywhere{10, 10, 40, 40};
+  CHECK(f.detector->changed_fraction(anywhere) == -1.0);  // nothing processed yet
+  double on_patch = 0, off_patch = 1;
+  for (int k = 0; k < 6; ++k) {
+    const double px = 40.0 + 3.0 * k, py = 50.0 + 1.5 * k;
+    const MotionFrameStatus status = f.step(render(kW, kH, k, px, py), k / 30.0);
+    if (k < 2) {
+      CHECK(f.detector->changed_fraction(anywhere) == -1.0);  // warming up: no B this frame
+      continue;
+    }
+    REQUIRE(status == MotionFrameStatus::kOk);
+    const BoundingBox patch{static_cast<float>(px), static_cast<float>(py), static_cast<float>(px + kPatch_px),
+                            static_cast<float>(py + kPatch_px)};
+    on_patch = f.detector->changed_fraction(patch);
+    off_patch = f.detector->changed_fraction(BoundingBox{130, 90, 130 + kPatch_px, 90 + kPatch_px});
+  }
+  CHECK(on_patch > 0.3);
+  CHECK(off_patch < 0.05);
+  CHECK(f.detector->changed_fraction(BoundingBox{-50, -50, -10, -10}) == 0.0);  // outside the image
+}
+
 TEST_CASE("a textured background moved by the camera alone gives no detection") {
   constexpr int kW = 192, kH = 144;
   Fixture f(kW, kH);

@@ -118,9 +118,13 @@ TEST_CASE("tracker: a target is confirmed after M hits, keeps its id through 3 m
   CHECK(out[0].vx_pxps == doctest::Approx(60.0).epsilon(0.05).scale(0));  // 2 px per frame at 30 Hz
   CHECK(out[0].vy_pxps == doctest::Approx(30.0).epsilon(0.05).scale(0));
 
+  float last_std_px = out[0].centre_std_px;
+  CHECK(last_std_px > 0.0f);
   for (int miss = 1; miss <= 3; ++miss, ++frame) {  // three missing frames: coasting
     REQUIRE(tracker.step(frame * kDt, Span<const BoundingBox>(), &out));
     REQUIRE(out.size() == 1);
+    CHECK(out[0].centre_std_px > last_std_px);  // the prediction grows less certain with each miss
+    last_std_px = out[0].centre_std_px;
     CHECK(out[0].id == id);
     CHECK_FALSE(out[0].updated);
     CHECK(out[0].misses == miss);
