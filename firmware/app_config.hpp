@@ -8,6 +8,7 @@
 #include "algo/expansion_config.hpp"
 #include "algo/motion_detector.hpp"
 #include "algo/multi_target_tracker.hpp"
+#include "algo/track_reporting.hpp"
 
 namespace loom::fw {
 
@@ -48,6 +49,7 @@ struct AppConfig {
   bool motion_enabled = true;
   MotionDetectorConfig motion{};
   TrackerConfig tracker{};
+  TrackReportingConfig track_reporting{};  // which coasting tracks reach the obstacle list and the sink
 };
 
 }  // namespace loom::fw

@@ -190,8 +190,17 @@ void DetectionApp::track_task(void* self) {
       const double t_s = static_cast<double>(app.done_frame_.timestamp_us) * 1e-6;
       app.tracker_.step(t_s, Span<const BoundingBox>(boxes, n), &app.tracks_);
     }
+    app.reported_tracks_.clear();
+    for (const TrackReport& t : app.tracks_) {
+      const double evidence = t.updated ? -1.0 : app.motion_.changed_fraction(t.box());
+      if (report_track(t, evidence, app.config_.track_reporting)) {
+        app.reported_tracks_.push_back(t);
+      } else {
+        ++app.counters_.coasting_held_back;
+      }
+    }
   }
-  build_obstacle_list(app.detector_.last(), app.tracks_, &app.obstacles_);
+  build_obstacle_list(app.detector_.last(), app.reported_tracks_, &app.obstacles_);
 }
 
 void DetectionApp::decide_task(void* self) {
@@ -265,7 +274,7 @@ void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& sta
 void DetectionApp::log_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
   if (!app.have_done_) return;
-  if (app.sink_ != nullptr && app.have_motion_) app.sink_->on_tracks(app.done_frame_, app.motion_status_, app.tracks_);
+  if (app.sink_ != nullptr && app.have_motion_) app.sink_->on_tracks(app.done_frame_, app.motion_status_, app.reported_tracks_);
   app.have_motion_ = false;
   if (app.sink_ != nullptr) app.sink_->on_frame(app.done_frame_, app.detector_.last(), app.last_command_);
   app.frames_.release(app.done_slot_.data);

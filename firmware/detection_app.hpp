@@ -39,6 +39,7 @@ struct AppCounters {
   std::uint32_t invalid_states = 0;    // no usable vehicle state (NaN, link down)
   std::uint32_t motion_frames = 0;     // frames the motion detector processed
   std::uint32_t motion_failures = 0;   // of those, no background model (too few corners / inliers)
+  std::uint32_t coasting_held_back = 0;  // coasting tracks not reported (track_reporting)
   std::uint32_t setpoints_sent = 0;    // closed-loop navigation
   std::uint32_t setpoints_refused = 0;
 };
@@ -64,7 +65,10 @@ class DetectionApp {
   const AvoidanceNavigator& navigator() const { return navigator_; }
   // The decision layer's list: the frontal obstacle and the tracks.
   const ObstacleList& obstacles() const { return obstacles_; }
-  const TrackReports& tracks() const { return tracks_; }
+  // The tracks reported this frame (algo/track_reporting.hpp); all_tracks()
+  // includes the coasting ones held back.
+  const TrackReports& tracks() const { return reported_tracks_; }
+  const TrackReports& all_tracks() const { return tracks_; }
   const MultiTargetTracker& tracker() const { return tracker_; }
 
   // One pass of the task table; the tick lasts one camera period.
@@ -114,6 +118,7 @@ class DetectionApp {
   MotionFrameStatus motion_status_ = MotionFrameStatus::kWarmingUp;
   bool have_motion_ = false;  // motion ran on the done frame; track has not yet
   TrackReports tracks_;
+  TrackReports reported_tracks_;
   ObstacleList obstacles_;
   std::uint32_t results_made_ = 0;          // detect task runs that produced a result
   std::uint32_t results_seen_by_decide_ = 0;

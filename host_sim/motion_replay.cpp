@@ -167,16 +167,10 @@ bool run_motion_replay(const std::string& recording_dir, const std::string& out_
     result->detections += static_cast<int>(detections->size());
     const long long id = static_cast<long long>(frame.source_id);
     for (const TrackReport& r : *reports) {
-      if (!r.updated && r.centre_std_px > config.coast_max_centre_std_rel * std::sqrt(r.w_px * r.h_px)) {
+      const double evidence = r.updated ? -1.0 : detector->changed_fraction(r.box());
+      if (!report_track(r, evidence, config.reporting)) {
         ++result->hidden_coasting_rows;
         continue;
-      }
-      if (!r.updated && config.coast_min_changed_fraction > 0) {
-        const double evidence = detector->changed_fraction(r.box());
-        if (evidence >= 0 && evidence < config.coast_min_changed_fraction) {
-          ++result->hidden_coasting_rows;
-          continue;
-        }
       }
       std::fprintf(tracks.get(), "%lld,%u,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%s\n", id, r.id,
                    (r.cx_px - r.w_px / 2) * back, (r.cy_px - r.h_px / 2) * back, r.w_px * back, r.h_px * back,

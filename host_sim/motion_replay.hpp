@@ -8,8 +8,8 @@
 // recording's own resolution; vx, vy the track's centre velocity (px/s);
 // state "confirmed" (updated this frame) or "coasting" (predicted; written
 // only while the B image still shows change under the prediction and the
-// prediction is still certain enough, see coast_min_changed_fraction and
-// coast_max_centre_std_rel). The tracker reports confirmed tracks only,
+// prediction is still certain enough, see algo/track_reporting.hpp:
+// coasting rows need motion under them and a certain prediction). The tracker reports confirmed tracks only,
 // so no tentative rows are written.
 // Optionally OUT/detections.csv (frame,x,y,w,h,vx,vy,points,score) and
 // OUT/motion_frames.csv (one row per frame: status and diagnostics).
@@ -25,6 +25,7 @@
 
 #include "algo/motion_detector.hpp"
 #include "algo/multi_target_tracker.hpp"
+#include "algo/track_reporting.hpp"
 
 namespace loom::sim {
 
@@ -44,23 +45,8 @@ struct MotionReplayConfig {
   // development host. The firmware application should do the same at
   // start-up (or give OpenCV a pool); see docs/moving-obstacles.md.
   bool keep_freed_memory = true;
-  // Reporting of coasting tracks: a coasting track (no detection this frame)
-  // is written only when at least this share of its predicted box is
-  // changed in this frame's B image (MotionDetector::changed_fraction),
-  // i.e. when something there still moves against the background; the
-  // track itself is kept alive with its id either way (the tracker's
-  // max_coast_frames), so a target that comes back keeps its track. On
-  // vtest_a about 40 % of the coasting rows had drifted off the walker; this
-  // rule takes precision 0.829 -> 0.855 for recall 0.860 -> 0.857. 0 writes
-  // every coasting row. Frames without a B (warm-up, failed fit) write them all.
-  double coast_min_changed_fraction = 0.1;
-  // And only while the prediction is still where the object is likely to
-  // be: the track's centre standard deviation (TrackReport::centre_std_px,
-  // from the filter's covariance, growing with each missed frame) at most
-  // this fraction of the box's size sqrt(w h). On vtest_a 0.855 / 0.861 ->
-  // 0.844 / 0.880 (recall / precision), on the rendered set (sized, 8
-  // sequences) 0.644 / 0.801 -> 0.631 / 0.856, MOTA 0.451 -> 0.488.
-  double coast_max_centre_std_rel = 0.3;
+  // Which coasting tracks are written (algo/track_reporting.hpp).
+  TrackReportingConfig reporting{};
   int picture_frame = -1;  // when >= 0: OUT/b_<N>.pgm, B_{t-1} at that frame N (for inspection)
 };
 

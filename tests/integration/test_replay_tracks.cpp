@@ -46,6 +46,8 @@ TEST_CASE("replay through the firmware app writes tracks.csv for vtest_a and its
   MESSAGE("vtest_a through the firmware app: recall " << score.lenient_recall << ", precision "
                                                       << score.lenient_precision << "; motion+track median "
                                                       << summary.motion_track_median_ms << " ms");
-  CHECK(score.lenient_recall >= 0.84);
-  CHECK(score.lenient_precision >= 0.80);
+  // Measured 0.844 / 0.880 (the issue's target, 0.9 for both, is missed;
+  // docs/moving-obstacles.md): the floors are those less 0.03.
+  CHECK(score.lenient_recall >= 0.81);
+  CHECK(score.lenient_precision >= 0.85);
 }

@@ -81,7 +81,7 @@ TEST_CASE("the default motion detector and tracker find the walkers of vtest_a (
   CHECK(run.pyramid_reallocations == 0);
   CHECK(run.tracker.refused_births == 0);
   // Coasting rows without change in B under the prediction are not written
-  // (MotionReplayConfig::coast_min_changed_fraction): some are held back.
+  // (TrackReportingConfig::coast_min_changed_fraction): some are held back.
   CHECK(run.hidden_coasting_rows > 0);
   if (reduced) {
     CHECK(score.lenient_recall >= kReducedRecallFloor);
