@@ -110,6 +110,10 @@ TEST_CASE("a textured person-sized panel in the path is detected and passed left
 }
 
 TEST_CASE("a wide hanging obstacle is passed over or under it") {
+  if (loom::test::reduced_data_run()) {
+    MESSAGE("reduced run (qemu or sanitizers): the hanging-obstacle flight runs in the host release build only");
+    return;
+  }
   // 5 m wide: no free zone left or right in the ROI at detection range, so
   // Algorithm 3 can only choose up or down.
   const std::string text =
@@ -130,6 +134,10 @@ TEST_CASE("a wide hanging obstacle is passed over or under it") {
 }
 
 TEST_CASE("hovering, the vehicle backs away from a walker coming at it (the second scenario)") {
+  if (loom::test::reduced_data_run()) {
+    MESSAGE("reduced run (qemu or sanitizers): the hover flight runs in the host release build only");
+    return;
+  }
   const FlightResult r = fly_file("hover_backward.scn", 1);
   CHECK(r.end == FlightEnd::kHoverHeld);
   CHECK(r.nav_counters.backward_maneuvers >= 1);

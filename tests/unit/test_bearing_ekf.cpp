@@ -125,8 +125,11 @@ TEST_CASE("bearing EKF: on approaches to a static obstacle the TTC converges in 
                                 p.y() / p.z() + c.bearing_noise * noise(rng),
                                 size / p.z() + 0.3 * c.angular_size_noise * noise(rng));
     };
-    REQUIRE(f.initialise(observe()));
-    CHECK(f.state()(2) == doctest::Approx(25.0).epsilon(0.1).scale(0));  // 0.5 / (0.8 / 40): the prior's depth
+    // The first observation without noise: the initial depth is then exactly
+    // the prior's, 0.5 / (0.8 / 40) (with noise it is off by the size noise,
+    // 9 % a sigma here, and a 10 % check fails on some draws).
+    REQUIRE(f.initialise(BearingMeasurement(p.x() / p.z(), p.y() / p.z(), size / p.z())));
+    CHECK(f.state()(2) == doctest::Approx(25.0).epsilon(1e-9));
     for (int k = 1; k <= 150; ++k) {  // 5 s: from 40 m to 15 m
       p -= dt * own;
       REQUIRE(f.predict(dt, own));
