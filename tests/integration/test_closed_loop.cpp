@@ -81,6 +81,12 @@ Passage passage(const FlightResult& r, double x0, double x1) {
 }  // namespace
 
 TEST_CASE("a textured person-sized panel in the path is detected and passed left or right, then the goal is reached") {
+  if (loom::test::under_emulation()) {
+    // Under qemu a flight takes minutes; the aarch64 detector's agreement is
+    // checked by the other integration tests, the flight by host builds.
+    MESSAGE("under emulation: the closed-loop flight runs in the host builds only");
+    return;
+  }
   const int seeds = loom::test::reduced_data_run() ? 1 : 3;
   for (int seed = 1; seed <= seeds; ++seed) {
     Scenario scenario;
