@@ -225,14 +225,12 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
     const double w0 = wall_s();
     WorldRenderer::CameraPose end_pose = pose;
     const bool blur = world.environment.motion_blur_samples > 1;
-    if (blur) {
+    if (blur) {  // the pose at the end of the exposure, at the current velocity
       const QuadrotorState& s = model.state();
-      for (int k = 0; k < 3; ++k) {
-        const double dp = s.velocity_ned_mps[k] * world.environment.exposure_s;
-        if (k == 0) end_pose.position_ned_m.x += dp;
-        if (k == 1) end_pose.position_ned_m.y += dp;
-        if (k == 2) end_pose.position_ned_m.z += dp;
-      }
+      const double exposure_s = world.environment.exposure_s;
+      end_pose.position_ned_m.x += s.velocity_ned_mps[0] * exposure_s;
+      end_pose.position_ned_m.y += s.velocity_ned_mps[1] * exposure_s;
+      end_pose.position_ned_m.z += s.velocity_ned_mps[2] * exposure_s;
     }
     renderer.render(t, pose, mix_seed(seed, std::uint64_t(tick)), frames.buffer(), blur ? &end_pose : nullptr);
     const double w1 = wall_s();

@@ -15,19 +15,13 @@
 
 #include "algo/background_subtraction.hpp"
 
+#include "tests/support/owned_image.hpp"
+
 using namespace loom;
 
 namespace {
 
-struct Image {
-  int width_px, height_px;
-  std::vector<std::uint8_t> pixels;
-  Image(int w, int h, std::uint8_t value = 0) : width_px(w), height_px(h), pixels(std::size_t(w) * h, value) {}
-  std::uint8_t& at(int x, int y) { return pixels[std::size_t(y) * width_px + x]; }
-  std::uint8_t at(int x, int y) const { return pixels[std::size_t(y) * width_px + x]; }
-  GreyImageView view() const { return GreyImageView{pixels.data(), width_px, height_px, width_px}; }
-  MutableGreyImage image() { return MutableGreyImage{pixels.data(), width_px, height_px, width_px}; }
-};
+using Image = loom::test::OwnedImage;
 
 struct Buffers {
   Image warped, warped_valid, valid;

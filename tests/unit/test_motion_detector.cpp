@@ -14,17 +14,13 @@
 
 #include "algo/motion_detector.hpp"
 
+#include "tests/support/owned_image.hpp"
+
 using namespace loom;
 
 namespace {
 
-struct Image {
-  int width_px, height_px;
-  std::vector<std::uint8_t> pixels;
-  Image(int w, int h, std::uint8_t value = 0) : width_px(w), height_px(h), pixels(std::size_t(w) * h, value) {}
-  std::uint8_t& at(int x, int y) { return pixels[std::size_t(y) * width_px + x]; }
-  GreyImageView view() const { return GreyImageView{pixels.data(), width_px, height_px, width_px}; }
-};
+using Image = loom::test::OwnedImage;
 
 // A detector with its arena, as start-up code would make it.
 struct Fixture {
