@@ -1,5 +1,6 @@
 # Loom: onboard obstacle detection and avoidance for small drones.
-# One target per layer; algo depends on nothing of hal or firmware.
+# One target per layer, each depending only on the ones below it:
+#   core <- algo, hal <- firmware <- host_sim (docs/architecture.md).
 cmake_minimum_required(VERSION 3.22)
 project(loom VERSION 0.1.0 LANGUAGES CXX)
 
@@ -34,6 +35,7 @@ endif()
 set(LOOM_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real frames and textures (read-only)")
 set(LOOM_SHARED_TOOLS_DIR "${CMAKE_SOURCE_DIR}/../shared/tools" CACHE PATH "Scoring tools (read-only)")
 
+add_subdirectory(core)
 add_subdirectory(algo)
 add_subdirectory(hal)
 add_subdirectory(firmware)

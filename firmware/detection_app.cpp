@@ -1,4 +1,4 @@
-// See detection_app.hpp. The task table below is the module's timetable.
+// See detection_app.hpp; the timetable is firmware/task_table.hpp.
 #include "firmware/detection_app.hpp"
 
 #include "firmware/heap_tuning.hpp"
@@ -17,6 +17,18 @@ std::size_t DetectionApp::startup_bytes(const AppConfig& config) {
               ? round_up_to_align(MotionDetector::arena_bytes_needed(config.motion, config.width_px, config.height_px))
               : 0) +
          5 * kRegionAlign_bytes;
+}
+
+TaskFunction DetectionApp::task_function(TaskId id) {
+  switch (id) {
+    case TaskId::kCapture: return &capture_task;
+    case TaskId::kDetect: return &detect_task;
+    case TaskId::kMotion: return &motion_task;
+    case TaskId::kTrack: return &track_task;
+    case TaskId::kDecide: return &decide_task;
+    case TaskId::kLog: return &log_task;
+  }
+  return nullptr;  // the scheduler refuses a row without a function
 }
 
 bool DetectionApp::fail(const char* message) {
@@ -70,24 +82,22 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
     tracker_ = MultiTargetTracker(config_.tracker);
   }
   if (config_.navigation_enabled) {
-    NavigatorConfig nav = config_.navigator;
+    AvoidanceNavigatorConfig nav = config_.navigator;
     nav.camera = intrinsics_from_diagonal_fov(config_.width_px, config_.height_px, config_.detector.camera_fov_diag_deg);
     nav.hover_area_per_threshold = config_.detector.hover_area_ratio / config_.detector.area_ratio_threshold;
     nav.hover_size_per_threshold = config_.detector.hover_size_ratio / config_.detector.size_ratio_threshold;
     navigator_ = AvoidanceNavigator(nav);
   }
 
-  // clang-format off
-  const Task table[] = {
-    // function       context  name       rate_hz                  budget_us                  priority
-    {&capture_task,   this,    "capture", config_.camera_rate_hz,  config_.budgets.capture_us, 0},
-    {&detect_task,    this,    "detect",  config_.camera_rate_hz,  config_.budgets.detect_us,  1},
-    {&motion_task,    this,    "motion",  config_.camera_rate_hz,  config_.budgets.motion_us,  2},
-    {&track_task,     this,    "track",   config_.camera_rate_hz,  config_.budgets.track_us,   3},
-    {&decide_task,    this,    "decide",  config_.camera_rate_hz,  config_.budgets.decide_us,  4},
-    {&log_task,       this,    "log",     config_.camera_rate_hz,  config_.budgets.log_us,     5},
-  };
-  // clang-format on
+  // The scheduler's rows from the timetable (firmware/task_table.hpp).
+  const TimetableError timetable = check_timetable(kTaskTable, kTaskCount);
+  if (timetable != TimetableError::kOk) return fail(to_string(timetable));
+  Task table[kTaskCount];
+  for (std::size_t i = 0; i < kTaskCount; ++i) {
+    const TaskRow& row = kTaskTable[i];
+    table[i] = Task{task_function(row.id), this, row.name, config_.camera_rate_hz / row.frames_per_run,
+                    row.budget_us, row.priority};
+  }
   const TableCheck check = scheduler_.init(table);
   if (!check.ok()) return fail(to_string(check.error));
   pools_->seal();

@@ -1,25 +1,33 @@
 // The flight module's application: start-up (memory pools sized once from
-// the configuration, then sealed), the task table, and one cooperative tick.
+// the configuration, then sealed), the timetable (firmware/task_table.hpp)
+// and one cooperative tick. The only place that chains the tasks: replay,
+// the closed-loop flights and the tests drive it through the HAL.
 //
-//   camera -> [capture] -> frame slot -> [detect] -> ExpansionResult
-//          -> [decide] -> Autopilot command -> [log] -> DetectionSink
+//   camera -> [capture] -> frame slot -> [detect]  -> ExpansionResult ----+
+//                                     -> [motion]  -> MotionDetections     |
+//                                     -> [track]   -> TrackReports -> ObstacleList
+//   [decide]: hover / continue commands, or with navigation on the
+//             AvoidanceNavigator's velocity setpoint (reads ExpansionResult)
+//   [log]:    the frame's results to the DetectionSink; the slot is freed
 //
 // Safe reactions: an obstacle (or the hover condition) commands hover; a
 // detection older than max_detection_age_s (perception stalled: camera
 // errors, detector overruns) commands hover too; a full frame pool drops
-// the newest frame (counted). The decision is hover-or-continue until the
-// avoidance of the next issue takes its place.
+// the newest frame (counted). The ObstacleList (frontal obstacle and
+// tracks) is built every frame for the sink and the tests; the decision
+// acts on the frontal detector only (docs/architecture.md, "Decision").
 #pragma once
 #include <cstdint>
 #include <cstdio>
 #include <optional>
 
-#include "algo/expansion_detector.hpp"
+#include "algo/expansion/expansion_detector.hpp"
 #include "firmware/app_config.hpp"
 #include "firmware/detection_sink.hpp"
 #include "firmware/memory_pools.hpp"
 #include "firmware/pool_mat_allocator.hpp"
 #include "firmware/scheduler.hpp"
+#include "firmware/task_table.hpp"
 #include "hal/autopilot.hpp"
 #include "hal/camera.hpp"
 #include "hal/clock.hpp"
@@ -65,11 +73,12 @@ class DetectionApp {
   const AvoidanceNavigator& navigator() const { return navigator_; }
   // The decision layer's list: the frontal obstacle and the tracks.
   const ObstacleList& obstacles() const { return obstacles_; }
-  // The tracks reported this frame (algo/track_reporting.hpp); all_tracks()
+  // The tracks reported this frame (algo/tracking/track_reporting.hpp); all_tracks()
   // includes the coasting ones held back.
   const TrackReports& tracks() const { return reported_tracks_; }
   const TrackReports& all_tracks() const { return tracks_; }
   const MultiTargetTracker& tracker() const { return tracker_; }
+  const MotionDetector& motion_detector() const { return motion_; }
 
   // One pass of the task table; the tick lasts one camera period.
   TickResult tick();
@@ -86,6 +95,7 @@ class DetectionApp {
   const char* error() const { return error_; }
 
  private:
+  static TaskFunction task_function(TaskId id);
   static void capture_task(void* self);
   static void detect_task(void* self);
   static void motion_task(void* self);

@@ -3,10 +3,10 @@
 // detections.csv and the pictures. The sink sees views only and must not keep them.
 #pragma once
 
-#include "algo/avoidance_navigator.hpp"
-#include "algo/expansion_result.hpp"
-#include "algo/motion_detector.hpp"
-#include "algo/obstacle_list.hpp"
+#include "algo/avoidance/avoidance_navigator.hpp"
+#include "algo/expansion/expansion_result.hpp"
+#include "algo/motion/motion_detector.hpp"
+#include "algo/avoidance/obstacle_list.hpp"
 #include "hal/autopilot.hpp"
 #include "hal/camera.hpp"
 

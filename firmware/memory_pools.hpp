@@ -13,11 +13,11 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "algo/byte_arena.hpp"
-#include "algo/capacities.hpp"
-#include "algo/fixed_vector.hpp"
-#include "algo/image_view.hpp"
-#include "algo/span.hpp"
+#include "core/byte_arena.hpp"
+#include "firmware/capacities.hpp"
+#include "core/fixed_vector.hpp"
+#include "core/image_view.hpp"
+#include "core/span.hpp"
 #include "firmware/text_out.hpp"
 
 namespace loom::fw {

@@ -23,8 +23,8 @@
 #include <cstdint>
 #include <mutex>
 
-#include "algo/capacities.hpp"
-#include "algo/object_pool.hpp"
+#include "firmware/capacities.hpp"
+#include "core/object_pool.hpp"
 #include "firmware/memory_pools.hpp"
 
 namespace loom::fw {

@@ -14,9 +14,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "algo/capacities.hpp"
-#include "algo/fixed_vector.hpp"
-#include "algo/span.hpp"
+#include "firmware/capacities.hpp"
+#include "core/fixed_vector.hpp"
+#include "core/span.hpp"
 #include "hal/clock.hpp"
 
 namespace loom::fw {

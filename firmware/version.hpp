@@ -1,4 +1,4 @@
-// Build identity printed at start-up.
+// Build identity, printed at start-up by loom_sim replay.
 #pragma once
 
 namespace loom::fw {

@@ -4,7 +4,7 @@
 #pragma once
 #include <cstdint>
 
-#include "algo/image_view.hpp"
+#include "core/image_view.hpp"
 
 namespace loom::hal {
 

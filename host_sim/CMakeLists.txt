@@ -1,11 +1,19 @@
-# Host tools on top of firmware and the simulation port.
-file(GLOB LOOM_HOST_SIM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM LOOM_HOST_SIM_LIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/loom_sim_main.cpp)
+# Host tools on top of firmware and the simulation port, in rooms:
+#   app/      loom_sim's commands and option parsing
+#   flight/   closed-loop flights, scenarios, campaigns, the vehicle model, plots
+#   render/   synthetic frames: approaches, intruders, worlds, textures, pictures
+#   replay/   recordings through the firmware app, its CSV sink and pictures
+#   scoring/  event and track scores against labels and truth
+file(GLOB_RECURSE LOOM_HOST_SIM_LIB_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/flight/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scoring/*.cpp)
+list(REMOVE_ITEM LOOM_HOST_SIM_LIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/loom_sim_main.cpp)
 add_library(loom_host_sim STATIC ${LOOM_HOST_SIM_LIB_SOURCES})
 target_link_libraries(loom_host_sim PUBLIC loom_firmware loom_hal_sim)
 loom_project_warnings(loom_host_sim)
 
-add_executable(loom_sim loom_sim_main.cpp)
+add_executable(loom_sim app/loom_sim_main.cpp)
 target_link_libraries(loom_sim PRIVATE loom_host_sim)
 target_compile_definitions(loom_sim PRIVATE LOOM_DEFAULT_DATA_DIR="${LOOM_SHARED_DATA_DIR}"
   LOOM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")

@@ -4,7 +4,8 @@ function(loom_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE loom_host_sim doctest::doctest)
   target_compile_definitions(${name} PRIVATE
-    LOOM_DATA_DIR="${LOOM_SHARED_DATA_DIR}" LOOM_TOOLS_DIR="${LOOM_SHARED_TOOLS_DIR}")
+    LOOM_DATA_DIR="${LOOM_SHARED_DATA_DIR}" LOOM_TOOLS_DIR="${LOOM_SHARED_TOOLS_DIR}"
+    LOOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   loom_project_warnings(${name})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)
@@ -14,9 +15,17 @@ function(loom_test name)
   endif()
 endfunction()
 
-file(GLOB LOOM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+# Unit tests mirror the source tree: unit/core, unit/algo/<method>, unit/hal/sim, ...
+file(GLOB_RECURSE LOOM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 loom_test(loom_unit_tests doctest_main.cpp ${LOOM_UNIT_TEST_SOURCES})
 file(GLOB LOOM_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 loom_test(loom_integration_tests doctest_main.cpp ${LOOM_INTEGRATION_TEST_SOURCES})
 # Counts heap calls by replacing operator new and malloc: a binary of its own.
 loom_test(loom_memory_tests doctest_main.cpp memory/heap_counter.cpp memory/steady_state_test.cpp)
+
+# The layering rule on the sources (docs/architecture.md): no file under
+# core/ or algo/ includes a higher layer, core/ no OpenCV; and the check's
+# own proof that it catches a violation.
+add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME layering_self_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.sh --self-test)
+add_test(NAME tree_listing COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_tree_listing.sh ${CMAKE_SOURCE_DIR})

@@ -1,7 +1,7 @@
 // See closed_loop_port.hpp.
 #include "hal/sim/closed_loop_port.hpp"
 
-namespace loom::sim {
+namespace loom::hal::sim {
 
 hal::CameraStatus SimCamera::next_frame(const MutableGreyImage& destination, hal::CameraFrame* out) {
   if (out == nullptr || destination.data == nullptr || destination.width_px < source_.width_px() ||
@@ -45,4 +45,4 @@ bool SimAutopilot::send_command(std::int64_t t_us, hal::VehicleCommand command) 
   return true;
 }
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

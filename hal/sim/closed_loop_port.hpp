@@ -1,4 +1,4 @@
-// Simulation port, closed loop (issue 3): the camera and autopilot drivers
+// Simulation port, closed loop: the camera and autopilot drivers
 // of a simulated flight. They are thin: the simulator (host_sim) owns the
 // world, the renderer and the vehicle model and plugs them in through the
 // two small interfaces below, so that the firmware app sees exactly the
@@ -18,7 +18,7 @@
 #include "hal/clock.hpp"
 #include "hal/sim/recording_autopilot.hpp"
 
-namespace loom::sim {
+namespace loom::hal::sim {
 
 // What the simulator's vehicle takes and reports.
 class SimVehicle {
@@ -75,4 +75,4 @@ class SimAutopilot final : public hal::Autopilot {
   RecordingAutopilot link_;
 };
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

@@ -3,7 +3,7 @@
 
 #include <time.h>
 
-namespace loom::sim {
+namespace loom::hal::sim {
 
 std::int64_t HostMonotonicClock::now_us() const {
   timespec now{};
@@ -13,4 +13,4 @@ std::int64_t HostMonotonicClock::now_us() const {
   return static_cast<std::int64_t>(now.tv_sec) * 1000000 + now.tv_nsec / 1000;
 }
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

@@ -6,7 +6,7 @@
 
 #include "hal/clock.hpp"
 
-namespace loom::sim {
+namespace loom::hal::sim {
 
 class HostMonotonicClock final : public hal::Clock {
  public:
@@ -16,4 +16,4 @@ class HostMonotonicClock final : public hal::Clock {
   std::int64_t now_us() const override;
 };
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

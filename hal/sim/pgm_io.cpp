@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
-namespace loom::sim {
+namespace loom::hal::sim {
 namespace {
 
 constexpr int kHeaderBytes = 512;
@@ -188,4 +188,4 @@ PgmError write_ppm(const char* path, const std::uint8_t* rgb, int width_px, int 
   return PgmError::kOk;
 }
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

@@ -5,9 +5,9 @@
 #pragma once
 #include <cstdint>
 
-#include "algo/image_view.hpp"
+#include "core/image_view.hpp"
 
-namespace loom::sim {
+namespace loom::hal::sim {
 
 enum class PgmError : std::uint8_t {
   kOk,
@@ -43,4 +43,4 @@ PgmError write_pgm(const char* path, const GreyImageView& image);
 // Writes a colour P6 file from packed RGB rows (3 bytes a pixel).
 PgmError write_ppm(const char* path, const std::uint8_t* rgb, int width_px, int height_px);
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

@@ -19,7 +19,7 @@
 
 #include "hal/sim/pgm_io.hpp"
 
-namespace loom::sim {
+namespace loom::hal::sim {
 namespace {
 
 constexpr char kFramePrefix[] = "frame_";
@@ -318,4 +318,4 @@ hal::CameraStatus RecordedCamera::next_frame(const MutableGreyImage& destination
   return hal::CameraStatus::kOk;
 }
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

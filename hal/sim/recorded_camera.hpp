@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "algo/capacities.hpp"
+#include "hal/sim/capacities.hpp"
 #include "hal/camera.hpp"
 
-namespace loom::sim {
+namespace loom::hal::sim {
 
 struct RecordedCameraConfig {
   // Used only when the folder has no timestamps.txt: frame i (its position in
@@ -109,4 +109,4 @@ class RecordedCamera final : public hal::Camera {
   char last_error_[cap::kMaxPathChars + cap::kMaxLogLineChars] = {};
 };
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace loom::sim {
+namespace loom::hal::sim {
 namespace {
 
 bool all_finite(const float* values, int count) {
@@ -119,4 +119,4 @@ bool RecordingAutopilot::write_csv(const char* path) const {
   return ok;
 }
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

@@ -9,11 +9,11 @@
 #pragma once
 #include <cstdint>
 
-#include "algo/capacities.hpp"
-#include "algo/fixed_vector.hpp"
+#include "hal/sim/capacities.hpp"
+#include "core/fixed_vector.hpp"
 #include "hal/autopilot.hpp"
 
-namespace loom::sim {
+namespace loom::hal::sim {
 
 enum class CommandKind : std::uint8_t { kAttitude, kVelocity, kCommand };
 
@@ -74,4 +74,4 @@ class RecordingAutopilot final : public hal::Autopilot {
   std::uint32_t link_down_refusals_ = 0;
 };
 
-}  // namespace loom::sim
+}  // namespace loom::hal::sim

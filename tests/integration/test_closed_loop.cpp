@@ -1,5 +1,5 @@
-// Closed-loop flights (issue 3, part 8): the firmware app flies scenarios
-// in the simulation (host_sim/flight) and
+// Closed-loop flights: the firmware app flies scenarios
+// in the simulation (host_sim/flight/flight) and
 //  - passes a textured person-sized panel in its path left or right;
 //  - passes a wide hanging obstacle over or under it;
 //  - backs away from a walker while it hovers;
@@ -13,21 +13,18 @@
 #include <cmath>
 #include <string>
 
-#include "host_sim/flight.hpp"
-#include "host_sim/scenario.hpp"
+#include "host_sim/flight/flight.hpp"
+#include "host_sim/flight/scenario.hpp"
 #include "tests/support/emulation.hpp"
 
-using loom::sim::FlightEnd;
-using loom::sim::FlightOptions;
-using loom::sim::FlightResult;
-using loom::sim::Scenario;
+using loom::host::FlightEnd;
+using loom::host::FlightOptions;
+using loom::host::FlightResult;
+using loom::host::Scenario;
 
 namespace {
 
-std::string scenario_dir() {
-  std::string file = __FILE__;
-  return file.substr(0, file.rfind("/tests/")) + "/host_sim/scenarios";
-}
+std::string scenario_dir() { return std::string(LOOM_SOURCE_DIR) + "/host_sim/scenarios"; }
 
 FlightOptions test_options() {
   FlightOptions o;
@@ -44,18 +41,18 @@ FlightOptions test_options() {
 FlightResult fly_text(const std::string& text, std::uint32_t seed) {
   Scenario scenario;
   std::string error;
-  REQUIRE_MESSAGE(loom::sim::parse_scenario(text, seed, &scenario, &error), error);
+  REQUIRE_MESSAGE(loom::host::parse_scenario(text, seed, &scenario, &error), error);
   FlightResult result;
-  REQUIRE_MESSAGE(loom::sim::fly_scenario(scenario, test_options(), &result, &error), error);
+  REQUIRE_MESSAGE(loom::host::fly_scenario(scenario, test_options(), &result, &error), error);
   return result;
 }
 
 FlightResult fly_file(const char* name, std::uint32_t seed, Scenario* scenario_out = nullptr) {
   Scenario scenario;
   std::string error;
-  REQUIRE_MESSAGE(loom::sim::load_scenario_file(scenario_dir() + "/" + name, seed, &scenario, &error), error);
+  REQUIRE_MESSAGE(loom::host::load_scenario_file(scenario_dir() + "/" + name, seed, &scenario, &error), error);
   FlightResult result;
-  REQUIRE_MESSAGE(loom::sim::fly_scenario(scenario, test_options(), &result, &error), error);
+  REQUIRE_MESSAGE(loom::host::fly_scenario(scenario, test_options(), &result, &error), error);
   if (scenario_out != nullptr) *scenario_out = scenario;
   return result;
 }

@@ -9,20 +9,20 @@
 #include <random>
 #include <vector>
 
-#include "algo/expansion_detector.hpp"
-#include "host_sim/approach_scene.hpp"
+#include "algo/expansion/expansion_detector.hpp"
+#include "host_sim/render/approach_scene.hpp"
 #include "tests/support/scene_runner.hpp"
 
 using namespace loom;
 
 TEST_CASE("refused frames are counted and leave the obstacle flag as it was") {
-  sim::ApproachSpec spec;
+  host::ApproachSpec spec;
   spec.width_px = 320;
   spec.height_px = 240;
   spec.textures_dir = test::textures_dir();
-  sim::ApproachScene scene;
+  host::ApproachScene scene;
   REQUIRE(scene.init(spec, nullptr));
-  ExpansionConfig config;
+  ExpansionDetectorConfig config;
   std::vector<std::byte> memory(ExpansionDetector::arena_bytes_needed(config, 320, 240));
   ByteArena arena(memory.data(), memory.size());
   auto detector = std::make_unique<ExpansionDetector>();
@@ -32,7 +32,7 @@ TEST_CASE("refused frames are counted and leave the obstacle flag as it was") {
   bool flagged = false;
   int i = 0;
   for (; i < scene.frame_count() && !flagged; ++i) {
-    sim::FrameTruth truth;
+    host::FrameTruth truth;
     REQUIRE(scene.render(i, image, &truth));
     flagged = detector->process(image.view(), truth.t_s, truth.frame).obstacle;
   }
@@ -49,7 +49,7 @@ TEST_CASE("refused frames are counted and leave the obstacle flag as it was") {
 TEST_CASE("frames of random noise never raise the obstacle flag") {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> grey(0, 255);
-  ExpansionConfig config;
+  ExpansionDetectorConfig config;
   std::vector<std::byte> memory(ExpansionDetector::arena_bytes_needed(config, 324, 244));
   ByteArena arena(memory.data(), memory.size());
   auto detector = std::make_unique<ExpansionDetector>();

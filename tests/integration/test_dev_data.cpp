@@ -14,7 +14,7 @@
 #include <cstring>
 #include <string>
 
-#include "host_sim/sequence_eval.hpp"
+#include "host_sim/scoring/sequence_eval.hpp"
 #include "tests/support/emulation.hpp"
 #include "tests/support/temp_folder.hpp"
 
@@ -41,7 +41,7 @@ int field(const std::string& text, const char* name) {
 }  // namespace
 
 TEST_CASE("the default detector finds at least 5 of the 6 real approach events with at most 1 false alarm") {
-  std::vector<std::string> sequences = loom::sim::dev_sequences(LOOM_DATA_DIR);
+  std::vector<std::string> sequences = loom::host::dev_sequences(LOOM_DATA_DIR);
   if (sequences.empty()) {
     MESSAGE("skipped: no dev data under " << LOOM_DATA_DIR);
     return;
@@ -57,12 +57,12 @@ TEST_CASE("the default detector finds at least 5 of the 6 real approach events w
   loom::test::TempFolder temp;
   int events = 0, detected = 0, false_alarms = 0, negatives = 0;
   for (const std::string& dir : sequences) {
-    loom::sim::SequenceRun run;
+    loom::host::SequenceRun run;
     std::string error;
-    REQUIRE_MESSAGE(loom::sim::run_detector_on_recording(dir, loom::ExpansionConfig{}, 30.0, &run, &error), error);
+    REQUIRE_MESSAGE(loom::host::run_detector_on_recording(dir, loom::ExpansionDetectorConfig{}, 30.0, &run, &error), error);
     REQUIRE(run.has_labels);
     const std::string csv = temp.path() + "/" + run.name + ".csv";
-    REQUIRE(loom::sim::write_flags_csv(run, csv));
+    REQUIRE(loom::host::write_flags_csv(run, csv));
     std::string offsets;
     for (int o : run.score.first_flag_offsets) offsets += std::to_string(o) + " ";
     MESSAGE(run.name << ": events=" << run.score.events << " detected=" << run.score.detected

@@ -16,9 +16,9 @@
 #include "tests/support/emulation.hpp"
 #include "tests/support/scene_runner.hpp"
 
-using loom::ExpansionConfig;
-using loom::sim::ApproachSpec;
-using loom::sim::Motion;
+using loom::ExpansionDetectorConfig;
+using loom::host::ApproachSpec;
+using loom::host::Motion;
 
 namespace {
 
@@ -68,7 +68,7 @@ TEST_CASE("head-on approaches are flagged within one frame of the configured TTC
     spec.obstacle_height_m = c.width_m * 1.4;
     spec.width_px = c.width_px;
     spec.height_px = c.height_px;
-    ExpansionConfig config;
+    ExpansionDetectorConfig config;
     config.ttc_threshold_s = ttc_threshold_s;
     // The looming test (relative to the background) is a second, earlier
     // trigger; this requirement is about the closing-TTC threshold alone.
@@ -83,7 +83,7 @@ TEST_CASE("head-on approaches are flagged within one frame of the configured TTC
       if (!o.evaluated || o.interval_frames <= 0) continue;
       if (o.truth.obstacle_width_px < 0.3 * 0.58 * spec.width_px) continue;
       const int ref_index = o.truth.frame - 1 - o.interval_frames;
-      const double s = loom::sim::scale_between(spec, ref_index, o.truth.frame - 1);
+      const double s = loom::host::scale_between(spec, ref_index, o.truth.frame - 1);
       errors.push_back(std::fabs(o.ratio_c / (s * s) - 1.0));
       signed_errors.push_back(o.ratio_c / (s * s) - 1.0);
     }
@@ -123,14 +123,14 @@ TEST_CASE("no obstacle is flagged for a static camera, a lateral translation, a 
       spec.duration_s = 2.0;
       spec.lateral_speed_mps = 1.0;
       spec.yaw_rate_dps = 30.0;
-      const auto run = loom::test::run_scene(spec, ExpansionConfig{});
+      const auto run = loom::test::run_scene(spec, ExpansionDetectorConfig{});
       REQUIRE(!run.empty());
       int flags = 0, evaluated = 0;
       for (const auto& o : run) {
         flags += o.obstacle ? 1 : 0;
         evaluated += o.evaluated ? 1 : 0;
       }
-      MESSAGE(std::string(loom::sim::to_string(motion)) << " over " << std::string(texture) << ": " << run.size() << " frames, " << evaluated
+      MESSAGE(std::string(loom::host::to_string(motion)) << " over " << std::string(texture) << ": " << run.size() << " frames, " << evaluated
                                            << " evaluated, " << flags << " flagged");
       CHECK(flags == 0);
     }

@@ -1,4 +1,4 @@
-// The C++ lenient track score (host_sim/track_score) equals
+// The C++ lenient track score (host_sim/scoring/track_score) equals
 // ../shared/tools/score_tracks.py on the same files: a hand-made case, the
 // vtest_a pseudo truth with perturbed tracks, and a rendered intruder
 // sequence. Skipped, saying so, without python3 or the tools folder.
@@ -10,14 +10,14 @@
 
 #include <doctest/doctest.h>
 
-#include "host_sim/intruder_scene.hpp"
-#include "host_sim/texture.hpp"
-#include "host_sim/track_score.hpp"
+#include "host_sim/render/intruder_scene.hpp"
+#include "host_sim/render/texture.hpp"
+#include "host_sim/scoring/track_score.hpp"
 #include "tests/support/temp_folder.hpp"
 
 namespace {
 
-using namespace loom::sim;
+using namespace loom::host;
 
 bool python_available() { return std::system("python3 -c 'pass' >/dev/null 2>&1") == 0; }
 

@@ -1,8 +1,8 @@
-// Requirement (issue 4, part 1): on data/moving/vtest_a (a real street
+// Requirement: on data/moving/vtest_a (a real street
 // video under a known synthetic camera motion, pseudo ground truth) the
 // default moving-object detector and tracker find the walkers: lenient
 // recall and precision (../shared/tools/score_tracks.py, copied in
-// host_sim/track_score) at least the floors below. The issue's target is
+// host_sim/scoring/track_score) at least the floors below. The module's target is
 // 0.9 for both; the defaults reach 0.844 / 0.880 (docs/moving-obstacles.md,
 // "Measured scores"), so the floors are what was reached minus a small
 // margin, not the target. The figures are computed by the run, here.
@@ -19,8 +19,8 @@
 #include <sys/stat.h>
 #include <vector>
 
-#include "host_sim/motion_replay.hpp"
-#include "host_sim/track_score.hpp"
+#include "host_sim/replay/replay.hpp"
+#include "host_sim/scoring/track_score.hpp"
 #include "tests/support/emulation.hpp"
 #include "tests/support/temp_folder.hpp"
 
@@ -49,40 +49,46 @@ TEST_CASE("the default motion detector and tracker find the walkers of vtest_a (
   }
   cv::setNumThreads(0);
   const bool reduced = loom::test::reduced_data_run();
-  loom::sim::MotionReplayConfig config;
+  loom::test::TempFolder temp;
+  loom::host::ReplayOptions options;
+  options.recording_dir = dir;
+  options.out_dir = temp.path();
+  options.write_pictures = false;
+  options.report = nullptr;
   if (reduced) {
-    config.max_frames = 120;
+    options.max_frames = 120;
     MESSAGE("reduced run (qemu or sanitizers): the first 120 frames only; the full figures are checked by the host build");
   }
-  loom::test::TempFolder temp;
-  loom::sim::MotionReplayResult run;
+  loom::host::ReplaySummary run;
   std::string error;
-  REQUIRE_MESSAGE(loom::sim::run_motion_replay(dir, temp.path(), config, &run, &error), error);
+  REQUIRE_MESSAGE(loom::host::run_replay(options, &run, &error), error);
   // Truth of the replayed frames only (frame_N with N <= frames: vtest_a is frame_1 .. frame_400).
-  std::vector<loom::sim::ScoredBox> truth, tracks;
+  std::vector<loom::host::ScoredBox> truth, tracks;
   bool has_ids = false;
-  REQUIRE_MESSAGE(loom::sim::read_truth_csv(dir + "/truth.csv", &truth, &has_ids, &error), error);
-  REQUIRE_MESSAGE(loom::sim::read_tracks_csv(run.tracks_csv, &tracks, &error), error);
+  REQUIRE_MESSAGE(loom::host::read_truth_csv(dir + "/truth.csv", &truth, &has_ids, &error), error);
+  REQUIRE_MESSAGE(loom::host::read_tracks_csv(temp.path() + "/tracks.csv", &tracks, &error), error);
   truth.erase(std::remove_if(truth.begin(), truth.end(),
-                             [&](const loom::sim::ScoredBox& b) { return b.frame > run.frames; }),
+                             [&](const loom::host::ScoredBox& b) { return b.frame > run.frames; }),
               truth.end());
-  const loom::sim::TrackScore score = loom::sim::score_tracks(truth, has_ids, tracks, loom::sim::TrackScoreConfig{});
-  MESSAGE(loom::sim::motion_replay_summary(run));
+  const loom::host::TrackScore score = loom::host::score_tracks(truth, has_ids, tracks, loom::host::TrackScoreConfig{});
+  MESSAGE("frames=" << run.frames << " motion_frames=" << run.motion_frames << " without a background model="
+                    << run.motion_failures << " motion+track median " << run.motion_track_median_ms << " ms p90 "
+                    << run.motion_track_p90_ms << " ms");
   MESSAGE("vtest_a: lenient recall=" << score.lenient_recall << " precision=" << score.lenient_precision
                                      << " (target " << kTarget << " for both) truth_boxes=" << score.truth_boxes
                                      << " track_boxes=" << score.track_boxes);
   if (score.lenient_recall < kTarget || score.lenient_precision < kTarget)
-    MESSAGE("below the issue's 0.9 target: checked against the floors reached instead");
+    MESSAGE("below the 0.9 target: checked against the floors reached instead");
 
   // Every frame after the warm-up has a background fit on this sequence,
   // and the pyramids stay in the arena.
-  const int ok = run.status_counts[static_cast<int>(loom::MotionFrameStatus::kOk)];
-  CHECK(ok >= run.frames - 2);
+  CHECK(run.motion_frames == run.frames);
+  CHECK(run.motion_failures == 0);
   CHECK(run.pyramid_reallocations == 0);
-  CHECK(run.tracker.refused_births == 0);
+  CHECK(run.refused_track_births == 0);
   // Coasting rows without change in B under the prediction are not written
   // (TrackReportingConfig::coast_min_changed_fraction): some are held back.
-  CHECK(run.hidden_coasting_rows > 0);
+  CHECK(run.coasting_held_back > 0);
   if (reduced) {
     CHECK(score.lenient_recall >= kReducedRecallFloor);
     CHECK(score.lenient_precision >= kReducedPrecisionFloor);

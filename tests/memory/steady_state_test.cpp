@@ -11,7 +11,7 @@
 #include "firmware/detection_app.hpp"
 #include "hal/sim/recording_autopilot.hpp"
 #include "heap_counter.hpp"
-#include "host_sim/approach_scene.hpp"
+#include "host_sim/render/approach_scene.hpp"
 #include "tests/support/emulation.hpp"
 #include "tests/support/memory_camera.hpp"
 
@@ -60,11 +60,11 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
   // 640x480 on the host; a reduced run (qemu) takes 320x240 for the same 200 frames.
   const bool reduced = loom::test::reduced_data_run();
   const int w = reduced ? 320 : 640, h = reduced ? 240 : 480;
-  loom::sim::ApproachSpec spec;
+  loom::host::ApproachSpec spec;
   spec.width_px = w;
   spec.height_px = h;
   spec.textures_dir = std::string(LOOM_DATA_DIR) + "/textures";
-  loom::sim::ApproachScene scene;
+  loom::host::ApproachScene scene;
   REQUIRE(scene.init(spec, nullptr));
   loom::test::MemoryCamera camera(w, h, spec.fps);
   for (int i = 0; i < scene.frame_count(); i += 2) {
@@ -72,7 +72,7 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
     REQUIRE(scene.render(i, loom::MutableGreyImage{pixels.data(), w, h, w}, nullptr));
     camera.add_frame(std::move(pixels));
   }
-  loom::sim::RecordingAutopilot autopilot;
+  loom::hal::sim::RecordingAutopilot autopilot;
   loom::hal::VehicleState state;
   state.valid = true;
   autopilot.set_state(state);

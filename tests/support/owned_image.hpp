@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "algo/image_view.hpp"
+#include "core/image_view.hpp"
 
 namespace loom::test {
 

@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "algo/expansion_detector.hpp"
-#include "host_sim/approach_scene.hpp"
+#include "algo/expansion/expansion_detector.hpp"
+#include "host_sim/render/approach_scene.hpp"
 
 namespace loom::test {
 
 struct FrameOutcome {
-  sim::FrameTruth truth;
+  host::FrameTruth truth;
   bool evaluated = false;
   bool state = false;
   bool obstacle = false;
@@ -25,9 +25,9 @@ struct FrameOutcome {
 
 inline std::string textures_dir() { return std::string(LOOM_DATA_DIR) + "/textures"; }
 
-inline std::vector<FrameOutcome> run_scene(const sim::ApproachSpec& spec, const ExpansionConfig& config) {
+inline std::vector<FrameOutcome> run_scene(const host::ApproachSpec& spec, const ExpansionDetectorConfig& config) {
   std::vector<FrameOutcome> out;
-  sim::ApproachScene scene;
+  host::ApproachScene scene;
   std::string error;
   if (!scene.init(spec, &error)) return out;
   const int w = spec.width_px, h = spec.height_px;

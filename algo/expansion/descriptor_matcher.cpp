@@ -1,0 +1,142 @@
+// Seed 000, Algorithm 2 and Eq. (1). See descriptor_matcher.hpp.
+#include "algo/expansion/descriptor_matcher.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace loom {
+
+namespace {
+
+float l2_squared(const float* a, const float* b, int n) {
+  float s0 = 0, s1 = 0, s2 = 0, s3 = 0;  // four lanes so the compiler vectorises
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const float d0 = a[i] - b[i], d1 = a[i + 1] - b[i + 1], d2 = a[i + 2] - b[i + 2], d3 = a[i + 3] - b[i + 3];
+    s0 += d0 * d0;
+    s1 += d1 * d1;
+    s2 += d2 * d2;
+    s3 += d3 * d3;
+  }
+  for (; i < n; ++i) {
+    const float d = a[i] - b[i];
+    s0 += d * d;
+  }
+  return (s0 + s1) + (s2 + s3);
+}
+
+// Squared L2 of two 8-bit descriptors of kSiftLikeValues values. Plain
+// loops over a fixed length, so the compiler vectorises them; the second
+// half is skipped (partial distance elimination) when the first already
+// exceeds `limit`: the caller only needs to know it is beyond it.
+std::int32_t l2_half_u8(const std::uint8_t* a, const std::uint8_t* b) {
+  std::int32_t sum = 0;
+  for (int i = 0; i < kSiftLikeValues / 2; ++i) {
+    const std::int32_t d = std::int32_t(a[i]) - std::int32_t(b[i]);
+    sum += d * d;
+  }
+  return sum;
+}
+
+float l2_squared_u8(const std::uint8_t* a, const std::uint8_t* b, float limit) {
+  const std::int32_t first = l2_half_u8(a, b);
+  if (float(first) > limit) return float(first);
+  return float(first + l2_half_u8(a + kSiftLikeValues / 2, b + kSiftLikeValues / 2));
+}
+
+float hamming(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
+  int bits = 0;
+  int i = 0;
+  for (; i + 8 <= bytes; i += 8) {
+    std::uint64_t x, y;
+    std::memcpy(&x, a + i, 8);
+    std::memcpy(&y, b + i, 8);
+    bits += __builtin_popcountll(x ^ y);
+  }
+  for (; i < bytes; ++i) bits += __builtin_popcount(unsigned(a[i] ^ b[i]));
+  return float(bits);
+}
+
+}  // namespace
+
+float descriptor_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes, bool binary) {
+  if (binary) return hamming(a, b, bytes);
+  if (bytes == kSiftLikeValues) return l2_squared_u8(a, b, std::numeric_limits<float>::infinity());
+  float fa[128], fb[128];  // descriptors are not guaranteed float-aligned in storage
+  const int n = bytes / 4 > 128 ? 128 : bytes / 4;
+  std::memcpy(fa, a, std::size_t(n) * 4);
+  std::memcpy(fb, b, std::size_t(n) * 4);
+  return l2_squared(fa, fb, n);
+}
+
+int match_features(const FeatureFrame& ref, const FeatureFrame& cur, const MatchConfig& config,
+                   MatchScratch scratch, Span<FeatureMatch> out) {
+  if (ref.count == 0 || cur.count == 0 || ref.descriptor_bytes != cur.descriptor_bytes ||
+      ref.binary != cur.binary)
+    return 0;
+  if (scratch.best_distance.size() < std::size_t(cur.count) || scratch.best_ref.size() < std::size_t(cur.count))
+    return 0;
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int j = 0; j < cur.count; ++j) {
+    scratch.best_distance[std::size_t(j)] = inf;
+    scratch.best_ref[std::size_t(j)] = -1;
+  }
+  const bool gated = config.max_displacement_px > 0.0f;
+  const float gate_sq = config.max_displacement_px * config.max_displacement_px;
+  // Squared L2 is compared against ratio^2; Hamming against ratio.
+  const float ratio_cmp = ref.binary ? config.ratio : config.ratio * config.ratio;
+  const bool u8 = !ref.binary && ref.descriptor_bytes == kSiftLikeValues;
+  const bool aligned = !ref.binary && (reinterpret_cast<std::uintptr_t>(ref.descriptor_storage.data()) % 4 == 0) &&
+                       (reinterpret_cast<std::uintptr_t>(cur.descriptor_storage.data()) % 4 == 0);
+
+  int written = 0;
+  for (int i = 0; i < ref.count; ++i) {
+    const Keypoint& kr = ref.keypoint(i);
+    const std::uint8_t* dr = ref.descriptor(i);
+    float d1 = inf, d2 = inf;
+    int best = -1;
+    for (int j = 0; j < cur.count; ++j) {
+      if (gated) {
+        const Keypoint& kc = cur.keypoint(j);
+        const float dx = kc.x_px - kr.x_px, dy = kc.y_px - kr.y_px;
+        if (dx * dx + dy * dy > gate_sq) continue;
+      }
+      float d;
+      if (u8) {
+        // Beyond both the row's second best and the column's best, a pair cannot matter.
+        const float limit = d2 > scratch.best_distance[std::size_t(j)] ? d2 : scratch.best_distance[std::size_t(j)];
+        d = l2_squared_u8(dr, cur.descriptor(j), limit);
+      } else {
+        d = aligned ? l2_squared(reinterpret_cast<const float*>(dr), reinterpret_cast<const float*>(cur.descriptor(j)),
+                                 ref.descriptor_bytes / 4)
+                    : descriptor_distance(dr, cur.descriptor(j), ref.descriptor_bytes, ref.binary);
+      }
+      if (d < d1) {
+        d2 = d1;
+        d1 = d;
+        best = j;
+      } else if (d < d2) {
+        d2 = d;
+      }
+      if (d < scratch.best_distance[std::size_t(j)]) {
+        scratch.best_distance[std::size_t(j)] = d;
+        scratch.best_ref[std::size_t(j)] = static_cast<std::int16_t>(i);
+      }
+    }
+    if (best < 0) continue;
+    // A lone candidate (d2 = inf) passes: nothing else looked alike.
+    if (!(d1 <= ratio_cmp * d2)) continue;
+    if (std::size_t(written) >= out.size()) break;
+    out[std::size_t(written++)] = FeatureMatch{static_cast<std::int16_t>(i), static_cast<std::int16_t>(best), d1};
+  }
+  if (!config.mutual_check) return written;
+  int kept = 0;
+  for (int m = 0; m < written; ++m) {
+    const FeatureMatch& fm = out[std::size_t(m)];
+    if (scratch.best_ref[std::size_t(fm.cur_index)] == fm.ref_index) out[std::size_t(kept++)] = fm;
+  }
+  return kept;
+}
+
+}  // namespace loom

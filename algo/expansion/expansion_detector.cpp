@@ -1,0 +1,310 @@
+// Seed 000, Algorithm 1. See expansion_detector.hpp.
+#include "algo/expansion/expansion_detector.hpp"
+
+#include "algo/expansion/image_downscale.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace loom {
+
+ExpansionDetectorConfig ExpansionDetectorConfig::paper() {
+  ExpansionDetectorConfig c;
+  // Section 3.1: SIFT, detected and described by OpenCV. The detector's
+  // thresholds (which the paper does not give) stay those of the default
+  // mode, so that the two modes differ in method, not in keypoints.
+  c.features.kind = FeatureKind::kSift;
+  c.features.sift_descriptor = SiftDescriptor::kOpenCv;
+  c.match_ratio = 0.28f;
+  c.mutual_check = true;  // "MatchSymKeypoints"
+  c.match_gate_fraction = 0.0f;
+  c.interval_frames = 1;
+  c.max_interval_frames = 1;
+  c.interval_s = 0.0;
+  c.growth_margin = 0.0f;
+  c.ttc_threshold_s = 0.0;
+  c.relative_ttc_threshold_s = 0.0;
+  c.expansion_consensus = false;
+  c.require_centre_on_obstacle = false;
+  c.min_kept_points = 3;
+  c.min_hull_fraction = 0.0;
+  c.confirm_window_frames = 1;
+  c.confirm_min_frames = 1;
+  c.release_frames = 0;
+  c.max_describe_width_px = 0;
+  return c;
+}
+
+namespace {
+
+// Judged on the interval as init() clamps it, so that sizing the arena and
+// initialising agree (an interval of 0 is clamped to 1 and may make a paper mode).
+bool paper_mode(const ExpansionDetectorConfig& c) {
+  return std::clamp(c.interval_frames, 1, cap::kFeatureHistoryFrames - 1) == 1 && c.max_interval_frames <= 1 && c.interval_s <= 0 && !c.expansion_consensus &&
+         c.match_gate_fraction <= 0;
+}
+
+std::size_t frame_storage_bytes() {
+  return std::size_t(cap::kMaxKeypointsPerFrame) * (sizeof(Keypoint) + std::size_t(cap::kMaxDescriptorBytes)) + 64;
+}
+
+bool carve_frame(ByteArena* arena, FeatureFrame* f) {
+  f->keypoint_storage = arena->allocate_array<Keypoint>(cap::kMaxKeypointsPerFrame);
+  f->descriptor_storage =
+      Span<std::uint8_t>(static_cast<std::uint8_t*>(arena->allocate(
+                             std::size_t(cap::kMaxKeypointsPerFrame) * cap::kMaxDescriptorBytes, 16)),
+                         std::size_t(cap::kMaxKeypointsPerFrame) * cap::kMaxDescriptorBytes);
+  return !f->keypoint_storage.empty() && f->descriptor_storage.data() != nullptr;
+}
+
+bool uses_grid_descriptor(const ExpansionDetectorConfig& c) {
+  return c.features.kind == FeatureKind::kSift && c.features.sift_descriptor == SiftDescriptor::kGridHistogram;
+}
+
+}  // namespace
+
+std::size_t ExpansionDetector::arena_bytes_needed(const ExpansionDetectorConfig& config, int width_px, int height_px) {
+  std::size_t bytes = std::size_t(cap::kFeatureHistoryFrames) * frame_storage_bytes();
+  // The grid descriptor's pyramid, sized for the whole image (the ROI is smaller).
+  if (uses_grid_descriptor(config)) bytes += box_pyramid_floats(width_px, height_px) * sizeof(float) + 64;
+  bytes += std::size_t(cap::kMaxMatches) * (sizeof(FeatureMatch) + sizeof(float) + sizeof(std::int16_t)) + 64;
+  if (paper_mode(config)) bytes += frame_storage_bytes() + std::size_t(width_px) * std::size_t(height_px) + 64;
+  bytes += std::size_t(width_px) * std::size_t(height_px) / 4 + 64;  // reduced ROI (factor >= 2 when used)
+  return bytes;
+}
+
+bool ExpansionDetector::init(const ExpansionDetectorConfig& config, int width_px, int height_px, ByteArena* arena,
+                             cv::MatAllocator* mat_allocator, ForeignCallObserver* observer) {
+  ready_ = false;
+  config_ = config;
+  config_.interval_frames = std::clamp(config.interval_frames, 1, cap::kFeatureHistoryFrames - 1);
+  config_.max_interval_frames = std::clamp(config.max_interval_frames, config_.interval_frames, cap::kFeatureHistoryFrames - 1);
+  config_.release_frames = std::max(0, config.release_frames);
+  config_.confirm_window_frames = std::clamp(config.confirm_window_frames, 1, cap::kDetectionHistoryFrames);
+  config_.confirm_min_frames = std::clamp(config.confirm_min_frames, 1, config_.confirm_window_frames);
+  if (width_px <= 0 || height_px <= 0 || width_px > cap::kMaxImageWidth_px || height_px > cap::kMaxImageHeight_px)
+    return false;
+  width_px_ = width_px;
+  height_px_ = height_px;
+  observer_ = observer;
+  roi_ = diagonal_fov_roi(intrinsics_from_diagonal_fov(width_px, height_px, config_.camera_fov_diag_deg),
+                          config_.roi_fov_diag_deg);
+  if (roi_.width < 16 || roi_.height < 16) return false;
+  describe_factor_ = downscale_factor(roi_.width, config_.max_describe_width_px);
+  int described_w = roi_.width, described_h = roi_.height;
+  if (describe_factor_ > 1) {
+    described_w = roi_.width / describe_factor_;
+    described_h = roi_.height / describe_factor_;
+    auto* pixels = static_cast<std::uint8_t*>(arena->allocate(std::size_t(described_w) * described_h, 16));
+    if (pixels == nullptr) return false;
+    reduced_roi_ = MutableGreyImage{pixels, described_w, described_h, described_w};
+  }
+  Span<float> pyramid;
+  if (uses_grid_descriptor(config_)) {
+    pyramid = arena->allocate_array<float>(box_pyramid_floats(described_w, described_h));
+    if (pyramid.empty()) return false;
+  }
+  if (!frontend_.init(config_.features, mat_allocator, pyramid)) return false;
+  for (FeatureFrame& f : ring_)
+    if (!carve_frame(arena, &f)) return false;
+  matches_ = arena->allocate_array<FeatureMatch>(cap::kMaxMatches);
+  match_best_distance_ = arena->allocate_array<float>(cap::kMaxKeypointsPerFrame);
+  match_best_ref_ = arena->allocate_array<std::int16_t>(cap::kMaxKeypointsPerFrame);
+  if (matches_.empty() || match_best_distance_.empty() || match_best_ref_.empty()) return false;
+  if (paper_mode(config_)) {
+    if (!carve_frame(arena, &paper_previous_)) return false;
+    auto* pixels = static_cast<std::uint8_t*>(arena->allocate(std::size_t(roi_.width) * roi_.height, 16));
+    if (pixels == nullptr) return false;
+    paper_previous_roi_ = MutableGreyImage{pixels, roi_.width, roi_.height, roi_.width};
+  }
+  reset();
+  ready_ = true;
+  return true;
+}
+
+void ExpansionDetector::reset() {
+  ring_head_ = ring_count_ = 0;
+  recent_head_ = recent_count_ = 0;
+  frames_since_obstacle_ = kNeverFrames;
+  held_box_ = BoundingBox{};
+  held_zones_ = FreeZones{};
+  result_ = ExpansionResult{};
+  result_.roi = roi_;
+}
+
+int ExpansionDetector::history_slots() const { return cap::kFeatureHistoryFrames; }
+
+FeatureFrame* ExpansionDetector::slot_at_age(int age) {
+  // ring_ holds ring_count_ frames before the current one; age 1 = previous.
+  const int idx = ((ring_head_ - age) % history_slots() + history_slots()) % history_slots();
+  return &ring_[idx];
+}
+
+FeatureFrame* ExpansionDetector::select_reference(double t_s) {
+  if (config_.interval_s > 0.0) {
+    for (int age = 1; age <= ring_count_; ++age) {
+      FeatureFrame* f = slot_at_age(age);
+      if (t_s - f->t_s >= config_.interval_s - 1e-9) return f;
+    }
+    return nullptr;  // not enough time covered yet
+  }
+  if (ring_count_ < config_.interval_frames) return nullptr;
+  return slot_at_age(config_.interval_frames);
+}
+
+bool ExpansionDetector::update_hysteresis(bool state) {
+  recent_states_[recent_head_] = state;
+  recent_head_ = (recent_head_ + 1) % config_.confirm_window_frames;
+  recent_count_ = std::min(recent_count_ + 1, config_.confirm_window_frames);
+  int on = 0;
+  for (int i = 0; i < recent_count_; ++i) on += recent_states_[i] ? 1 : 0;
+  return state && on >= config_.confirm_min_frames;
+}
+
+void ExpansionDetector::measure_pair(const FeatureFrame& reference, const FeatureFrame& current, double t_s,
+                                     std::int64_t frame_index, ExpansionResult* out) {
+  out->frame_index = frame_index;
+  out->t_s = t_s;
+  out->roi = roi_;
+  out->keypoints = current.count;
+  out->reference_frame_index = reference.frame_index;
+  out->interval_s = t_s - reference.t_s;
+  out->interval_frames = static_cast<int>(frame_index - reference.frame_index);
+  MatchConfig mc;
+  mc.ratio = config_.match_ratio;
+  mc.mutual_check = config_.mutual_check;
+  mc.max_displacement_px = config_.match_gate_fraction * std::hypot(float(roi_.width), float(roi_.height));
+  const int n = match_features(reference, current, mc, MatchScratch{match_best_distance_, match_best_ref_}, matches_);
+  measure_expansion(reference, current, Span<const FeatureMatch>(matches_.data(), std::size_t(n)), config_,
+                    float(roi_.width), float(roi_.height), &scratch_, out);
+  if (reference.count == 0 || current.count == 0) out->skip = ExpansionSkip::kNoFeatures;
+}
+
+void ExpansionDetector::keep_better_trial() {
+  const bool trial_ok = trial_.skip == ExpansionSkip::kNone;
+  const bool kept_ok = result_.skip == ExpansionSkip::kNone;
+  bool better;
+  if (trial_ok != kept_ok) better = trial_ok;
+  else if (trial_.state != result_.state) better = trial_.state;
+  else better = trial_ok && trial_.margin > result_.margin;
+  if (better) result_ = trial_;
+}
+
+void ExpansionDetector::describe_roi(const GreyImageView& roi_view, FeatureFrame* out) {
+  if (describe_factor_ <= 1) {
+    frontend_.describe(roi_view, out, observer_);
+    return;
+  }
+  MutableGreyImage reduced = reduced_roi_;
+  if (!downscale_box(roi_view, describe_factor_, &reduced)) {
+    out->count = 0;
+    return;
+  }
+  frontend_.describe(reduced.view(), out, observer_);
+  // Back to ROI pixels: reduced pixel i covers [f i, f i + f), centred at f i + (f - 1) / 2.
+  const float f = static_cast<float>(describe_factor_);
+  const float centre = 0.5f * (f - 1.0f);
+  for (int i = 0; i < out->count; ++i) {
+    Keypoint& k = out->keypoint_storage[std::size_t(i)];
+    k.x_px = k.x_px * f + centre;
+    k.y_px = k.y_px * f + centre;
+    k.size_px *= f;
+  }
+}
+
+const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, double t_s, std::int64_t frame_index) {
+  if (!ready_ || !frame.valid() || frame.width_px != width_px_ || frame.height_px != height_px_ ||
+      !std::isfinite(t_s)) {
+    // A refused frame changes nothing, the obstacle flag included: an
+    // obstacle being held stays held (the safe side), and the decision
+    // layer's staleness check covers a run of refused frames.
+    ++bad_frames_;
+    result_.frame_index = frame_index;
+    result_.skip = ExpansionSkip::kBadFrame;
+    return result_;
+  }
+  result_.frame_index = frame_index;
+  result_.t_s = t_s;
+  result_.roi = roi_;
+  result_.state = result_.obstacle = result_.hover = result_.held = false;
+  const GreyImageView roi_view = frame.crop(roi_.x, roi_.y, roi_.width, roi_.height);
+  const bool paper = paper_mode(config_);
+
+  // Line 8: describe the current frame once, into the ring's next slot.
+  FeatureFrame* current = &ring_[ring_head_];
+  // In seconds mode the slot being overwritten may be the only one old enough; fine, it is older still.
+  FeatureFrame* reference = config_.interval_s > 0.0 ? select_reference(t_s) : nullptr;
+  if (reference == current) reference = nullptr;
+  describe_roi(roi_view, current);
+  current->t_s = t_s;
+  current->frame_index = frame_index;
+  if (current->truncated) ++truncated_frames_;
+
+  int evaluated = 0;
+  if (paper) {
+    if (ring_count_ >= 1) {
+      // The literal Algorithm 1: F_{t-1} is described again at this step.
+      const FeatureFrame* previous = slot_at_age(1);
+      frontend_.describe(paper_previous_roi_.view(), &paper_previous_, observer_);
+      paper_previous_.t_s = previous->t_s;
+      paper_previous_.frame_index = previous->frame_index;
+      measure_pair(paper_previous_, *current, t_s, frame_index, &result_);
+      ++evaluated;
+    }
+  } else if (config_.interval_s > 0.0) {
+    if (reference != nullptr) {
+      measure_pair(*reference, *current, t_s, frame_index, &result_);
+      ++evaluated;
+    }
+  } else {
+    // The interval ladder: interval_frames, 2x, 4x ... while the ring reaches.
+    // Matches only get fewer with age: once a rung has too few growing
+    // matches for one set, the older rungs are not tried.
+    for (int age = config_.interval_frames; age <= config_.max_interval_frames && age <= ring_count_; age *= 2) {
+      ExpansionResult* rung = evaluated == 0 ? &result_ : &trial_;
+      measure_pair(*slot_at_age(age), *current, t_s, frame_index, rung);
+      const bool exhausted = rung->growing < std::max(3, config_.min_kept_points);
+      if (evaluated > 0) keep_better_trial();
+      ++evaluated;
+      if (exhausted) break;
+    }
+  }
+  result_.intervals_evaluated = evaluated;
+  if (evaluated == 0) {
+    result_.frame_index = frame_index;
+    result_.keypoints = current->count;
+    result_.skip = ExpansionSkip::kWarmingUp;
+    result_.reference_frame_index = -1;
+    result_.matches = result_.growing = result_.kept = 0;
+    result_.state = false;
+  }
+
+  // Hysteresis to raise the flag, a hold of release_frames to drop it.
+  const bool confirmed = update_hysteresis(result_.skip == ExpansionSkip::kNone && result_.state);
+  result_.held = false;
+  if (confirmed) {
+    frames_since_obstacle_ = 0;
+    held_box_ = result_.obstacle_box;
+    held_zones_ = result_.zones;
+    result_.obstacle = true;
+  } else {
+    if (frames_since_obstacle_ < kNeverFrames) ++frames_since_obstacle_;
+    result_.obstacle = frames_since_obstacle_ <= config_.release_frames;
+    if (result_.obstacle) {
+      result_.held = true;
+      result_.obstacle_box = held_box_;
+      result_.zones = held_zones_;
+    }
+    result_.hover = false;
+  }
+
+  if (paper) {  // keep this frame's pixels to describe again next step
+    for (int y = 0; y < roi_.height; ++y) std::memcpy(paper_previous_roi_.row(y), roi_view.row(y), std::size_t(roi_.width));
+  }
+  ring_head_ = (ring_head_ + 1) % history_slots();
+  ring_count_ = std::min(ring_count_ + 1, history_slots() - 1);
+  return result_;
+}
+
+}  // namespace loom

@@ -1,0 +1,100 @@
+// Seed 000, Algorithm 1 (obstacle detection) as a per-frame step:
+// ROI (line 7), keypoints (line 8), matching (line 9), growth, hulls and
+// state (lines 10-13), position tau (line 14).
+// Departures (all options, see ExpansionDetectorConfig; paper() turns them off):
+//  - each frame is described once and kept in a ring of described frames;
+//    the current frame is compared with a reference chosen by an interval
+//    in frames or seconds (the paper compares consecutive frames and
+//    describes both at every step; with paper mode it still does);
+//  - an interval ladder: the current frame is compared with the frames
+//    1, 2, 4, ... max_interval_frames before it and the pair whose set
+//    passes with the largest margin (or comes nearest) is reported;
+//  - one-expansion-centre consensus sets, each tested for closing and for
+//    looming against the rest of the view; minimum kept points and hull;
+//  - hysteresis over frames before the obstacle flag rises, and a hold of
+//    release_frames before it falls;
+//  - a ROI wider than max_describe_width_px is box-reduced before it is
+//    described (image_downscale.hpp), keypoints mapped back to ROI pixels.
+// Memory: everything is carved from the caller's arena at init().
+#pragma once
+#include <cstdint>
+
+#include "core/byte_arena.hpp"
+#include "algo/expansion/expansion_detector_config.hpp"
+#include "algo/expansion/expansion_measure.hpp"
+#include "algo/expansion/expansion_result.hpp"
+#include "algo/expansion/feature_frontend.hpp"
+
+namespace loom {
+
+class ExpansionDetector {
+ public:
+  // Bytes init() will carve for these settings (for the memory map).
+  static std::size_t arena_bytes_needed(const ExpansionDetectorConfig& config, int width_px, int height_px);
+
+  // Initialisation only: creates the OpenCV detector and carves storage.
+  bool init(const ExpansionDetectorConfig& config, int width_px, int height_px, ByteArena* arena,
+            cv::MatAllocator* mat_allocator = nullptr, ForeignCallObserver* observer = nullptr);
+
+  // One frame in, one result out. A frame of the wrong size or with no
+  // pixels is refused (skip = kBadFrame, counted) and changes nothing.
+  const ExpansionResult& process(const GreyImageView& frame, double t_s, std::int64_t frame_index);
+
+  // Forget the history (after a maneuver the scene is new).
+  void reset();
+
+  const ExpansionDetectorConfig& config() const { return config_; }
+  const PixelRect& roi() const { return roi_; }
+  const ExpansionResult& last() const { return result_; }
+  std::uint32_t bad_frames() const { return bad_frames_; }
+  std::uint32_t truncated_frames() const { return truncated_frames_; }
+
+ private:
+  int history_slots() const;
+  FeatureFrame* select_reference(double t_s);
+  FeatureFrame* slot_at_age(int age);
+  // Matches `reference` against `current` and measures the pair into *out.
+  void measure_pair(const FeatureFrame& reference, const FeatureFrame& current, double t_s,
+                    std::int64_t frame_index, ExpansionResult* out);
+  // Keeps the better of result_ and trial_ in result_.
+  void keep_better_trial();
+  bool update_hysteresis(bool state);
+  // Describes the ROI, reduced first when it is wider than max_describe_width_px.
+  void describe_roi(const GreyImageView& roi_view, FeatureFrame* out);
+
+  ExpansionDetectorConfig config_{};
+  int width_px_ = 0, height_px_ = 0;
+  PixelRect roi_{};
+  int describe_factor_ = 1;          // ROI reduction before describing (1: none)
+  MutableGreyImage reduced_roi_{};   // its pixels, carved at init
+  FeatureFrontend frontend_;
+  ForeignCallObserver* observer_ = nullptr;
+
+  FeatureFrame ring_[cap::kFeatureHistoryFrames];
+  int ring_head_ = 0;    // next slot to write
+  int ring_count_ = 0;   // described frames held
+  FeatureFrame paper_previous_;          // paper mode: re-described each step
+  MutableGreyImage paper_previous_roi_;  // its pixels
+
+  Span<FeatureMatch> matches_;
+  Span<float> match_best_distance_;
+  Span<std::int16_t> match_best_ref_;
+  ExpansionScratch scratch_;
+  ExpansionResult result_;
+  ExpansionResult trial_;  // one rung of the interval ladder
+
+  // The last confirmed obstacle, reported while the flag is held.
+  BoundingBox held_box_{};
+  FreeZones held_zones_{};
+  static constexpr int kNeverFrames = 1 << 20;  // "no obstacle yet"
+  int frames_since_obstacle_ = kNeverFrames;
+
+  bool recent_states_[cap::kDetectionHistoryFrames] = {};
+  int recent_head_ = 0, recent_count_ = 0;
+
+  std::uint32_t bad_frames_ = 0;
+  std::uint32_t truncated_frames_ = 0;
+  bool ready_ = false;
+};
+
+}  // namespace loom

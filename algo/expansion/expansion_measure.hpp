@@ -1,0 +1,78 @@
+// Seed 000, Algorithm 1 lines 10-14 for one pair of described frames:
+// growing keypoints (Eq. 2), ratio(mkp) (Eq. 5), convex hulls (Eq. 3) and
+// their areas (Eq. 4), ratio(C) (Eq. 6), the state (Eq. 7), the hover test
+// of Algorithm 3, the extreme points (Fig. 10) and the free zones (Eq. 8-9).
+// Departures (options in ExpansionDetectorConfig):
+//  - the growing matches are split into one-expansion-centre consensus
+//    sets (similarity_fit.hpp) and Eq. 3-7 are evaluated on each set, not
+//    on all matches at once (whose hull is decided by the worst outliers);
+//  - thresholds that follow the interval (ttc_threshold_s: "closing");
+//  - a second test against the rest of the view (relative_ttc_threshold_s:
+//    "looming"), Eq. 6 divided by the background set's own Eq. 6;
+//  - a minimum of kept points and of hull area.
+#pragma once
+
+#include "algo/expansion/descriptor_matcher.hpp"
+#include "algo/expansion/expansion_detector_config.hpp"
+#include "algo/expansion/expansion_result.hpp"
+#include "algo/expansion/features.hpp"
+
+namespace loom {
+
+// Eq. 2-6 of one consensus set, in ROI pixels.
+struct ConsensusSetStats {
+  int inliers = 0;
+  double model_scale = 0;       // the similarity's linear scale
+  bool has_centre = false;
+  Point2f centre;               // the similarity's fixed point
+  bool centre_on_set = false;   // centre within the set's box (with margin)
+  BoundingBox box;              // current frame
+  double hull_ref_px2 = 0, hull_cur_px2 = 0;
+  double ratio_c = 0;           // Eq. 6
+  double ratio_mkp = 0;         // Eq. 5
+};
+
+// Working memory for one measurement (lives inside the detector).
+struct ExpansionScratch {
+  FixedVector<Point2f, cap::kMaxMatches> ref_points;
+  FixedVector<Point2f, cap::kMaxMatches> cur_points;
+  FixedVector<float, cap::kMaxMatches> size_ratios;
+  FixedVector<std::int8_t, cap::kMaxMatches> set_label;  // consensus set of each growing match, -1 none
+  FixedVector<std::uint8_t, cap::kMaxMatches> candidate_mask;
+  FixedVector<std::uint8_t, cap::kMaxMatches> eligible_mask;
+  FixedVector<Point2f, cap::kMaxMatches> set_points;
+  FixedVector<Point2f, cap::kMaxMatches> hull_input;
+  FixedVector<Point2f, cap::kMaxMatches + 1> hull_vertices;
+  FixedVector<float, cap::kMaxPairwiseSamples> pair_ratios;
+  FixedVector<ConsensusSetStats, cap::kMaxConsensusSets> sets;
+};
+
+// Departure ("scale from pairwise point distances"): the median over point
+// pairs of |q_i - q_j| / |p_i - p_j|, pairs closer than min_distance_px in
+// the reference left out. Invariant to translation and rotation, and a
+// median, so a minority of wrong matches does not move it. 0 when no pair.
+// Pairs are taken in a fixed stride order up to the scratch capacity.
+double pairwise_distance_scale(Span<const Point2f> ref, Span<const Point2f> cur, float min_distance_px,
+                               FixedVector<float, cap::kMaxPairwiseSamples>* ratios);
+
+// The Eq. 7 thresholds for a pair `interval_s` apart (see ttc_threshold_s).
+void thresholds_for_interval(const ExpansionDetectorConfig& config, double interval_s, double* size_threshold,
+                             double* area_threshold);
+
+// The looming test's thresholds for a pair `interval_s` apart: Eq. 6 of
+// the set over the background's must reach *relative_area_threshold and
+// Eq. 5 *size_threshold (the paper's proportion of the linear expansion).
+// False when the test is off (relative_ttc_threshold_s <= 0).
+bool relative_thresholds_for_interval(const ExpansionDetectorConfig& config, double interval_s, double* size_threshold,
+                                      double* relative_area_threshold);
+
+// Fills the measurement fields of *out (not the frame bookkeeping nor the
+// hysteresis flag); out->interval_s must be set. roi_* are the ROI's size
+// in pixels. With the consensus, every set is tested and the one that
+// passes with the largest margin is reported (when none passes, the one
+// nearest to passing, so the ratios still say how far off it was).
+void measure_expansion(const FeatureFrame& ref, const FeatureFrame& cur, Span<const FeatureMatch> matches,
+                       const ExpansionDetectorConfig& config, float roi_width_px, float roi_height_px,
+                       ExpansionScratch* scratch, ExpansionResult* out);
+
+}  // namespace loom

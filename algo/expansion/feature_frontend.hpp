@@ -1,0 +1,75 @@
+// Seed 000, section 3.1 (Algorithm 1, line 8): detect keypoints and compute
+// their descriptors inside the ROI. SIFT as in the paper; ORB, BRISK and
+// AKAZE selectable (the paper's future work names FAST-BRIEF and BRISK).
+// Departures: each frame is described once and kept (the paper describes
+// both frames at every step); the strongest keypoints are kept up to the
+// capacity, so the cost is bounded; SIFT keypoints may be described by the
+// grid descriptor (grid_descriptor.hpp) instead of OpenCV's.
+#pragma once
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+#include <vector>
+
+#include "algo/expansion/features.hpp"
+#include "core/foreign_call_observer.hpp"
+#include "algo/expansion/grid_descriptor.hpp"
+#include "core/image_view.hpp"
+
+namespace loom {
+
+// How SIFT keypoints are described.
+enum class SiftDescriptor : std::uint8_t {
+  kOpenCv,         // cv::SIFT's own (the paper)
+  kGridHistogram,  // grid_descriptor.hpp: the same layout, 8-bit, at about a third of the cost
+};
+
+struct FeatureConfig {
+  FeatureKind kind = FeatureKind::kSift;
+  int max_keypoints = 500;             // strongest kept (<= cap::kMaxKeypointsPerFrame)
+  // OpenCV default 0.04. Low-texture obstacles (a glass wall, a dark car,
+  // a walker's jacket) give few keypoints: every value from 0.01 to 0.03
+  // scores the same on the development data, 0.035 loses both approaches
+  // of himax/test_2. 0.02 is the middle of that range.
+  double sift_contrast_threshold = 0.02;
+  // Departure: the default describes SIFT's keypoints with the grid
+  // descriptor (the frame is then detected by OpenCV but not described by
+  // it); the score is the same with kOpenCv, the time per frame is not.
+  SiftDescriptor sift_descriptor = SiftDescriptor::kGridHistogram;
+  double sift_edge_threshold = 10.0;
+  int sift_octave_layers = 3;          // Lowe's (and OpenCV's) 3 scales per octave
+  int orb_fast_threshold = 12;
+  int brisk_threshold = 25;
+  double akaze_threshold = 0.0008;
+};
+
+class FeatureFrontend {
+ public:
+  // Creates the OpenCV detector and reserves scratch (initialisation only).
+  // `mat_allocator` (nullable) backs the descriptor matrix with a pool.
+  // `pyramid_storage` (box_pyramid_floats of the largest ROI) is needed by
+  // the grid descriptor only.
+  bool init(const FeatureConfig& config, cv::MatAllocator* mat_allocator,
+            Span<float> pyramid_storage = Span<float>());
+
+  // Describes `roi` into `out` (its storage must hold max_keypoints).
+  // Returns false when the image or storage is unusable.
+  bool describe(const GreyImageView& roi, FeatureFrame* out, ForeignCallObserver* observer);
+
+  int descriptor_bytes() const { return descriptor_bytes_; }
+  bool binary() const { return binary_; }
+
+ private:
+  bool describe_grid(const GreyImageView& roi, std::size_t capacity, FeatureFrame* out, ForeignCallObserver* observer);
+
+  FeatureConfig config_;
+  cv::Ptr<cv::Feature2D> detector_;
+  std::vector<cv::KeyPoint> keypoints_;  // reserved at init; OpenCV fills it
+  cv::Mat descriptors_;
+  Span<float> pyramid_storage_;
+  BoxPyramid pyramid_{};
+  bool grid_ = false;  // SIFT keypoints, grid descriptor
+  int descriptor_bytes_ = 0;
+  bool binary_ = false;
+};
+
+}  // namespace loom

@@ -1,0 +1,60 @@
+// See perspective_warp.hpp: the warping operation "o" of seed 001, section
+// III.1.a.iii / III.1.b.i, dst(x, y) = src(M (x, y)), bilinear, pixel
+// centres at integer coordinates.
+#include "algo/motion/perspective_warp.hpp"
+
+namespace loom {
+
+bool warp_perspective(GreyImageView src, const Homography& dst_to_src, std::uint8_t fill_value,
+                      MutableGreyImage dst, MutableGreyImage valid_mask) {
+  if (!src.valid() || src.width_px < 2 || src.height_px < 2) return false;
+  if (dst.data == nullptr || dst.width_px <= 0 || dst.height_px <= 0 || dst.stride_bytes < dst.width_px) return false;
+  const bool with_mask = valid_mask.data != nullptr;
+  if (with_mask && (valid_mask.width_px != dst.width_px || valid_mask.height_px != dst.height_px ||
+                    valid_mask.stride_bytes < valid_mask.width_px))
+    return false;
+
+  const double* m = dst_to_src.h;
+  const float max_x = static_cast<float>(src.width_px - 1), max_y = static_cast<float>(src.height_px - 1);
+  // The top-left tap of the 2x2 neighbourhood stays one pixel inside, so a
+  // source point exactly on the last column/row reads weight 1 from it.
+  const int last_x0 = src.width_px - 2, last_y0 = src.height_px - 2;
+  const long stride = src.stride_bytes;
+  // Column 0 of M: the step of the projective coordinates per pixel in x.
+  const float du = static_cast<float>(m[0]), dv = static_cast<float>(m[3]), dw = static_cast<float>(m[6]);
+  for (int y = 0; y < dst.height_px; ++y) {
+    std::uint8_t* out = dst.row(y);
+    std::uint8_t* valid = with_mask ? valid_mask.row(y) : nullptr;
+    // Projective coordinates of (0, y) in double; along the row start + x *
+    // step in float (not accumulated, so no drift: the error stays a few
+    // 1e-7 relative, under 1e-3 px on a 1280 px frame).
+    const double u_row = m[1] * y + m[2], v_row = m[4] * y + m[5], w_row = m[7] * y + m[8];
+    const float u0 = static_cast<float>(u_row), v0 = static_cast<float>(v_row), w0 = static_cast<float>(w_row);
+    for (int x = 0; x < dst.width_px; ++x) {
+      const float xf = static_cast<float>(x);
+      const float w = w0 + dw * xf;
+      std::uint8_t value = fill_value;
+      std::uint8_t ok = 0;
+      if (w > 0.0f) {
+        const float r = 1.0f / w;  // the one division per pixel
+        const float sx = (u0 + du * xf) * r, sy = (v0 + dv * xf) * r;
+        if (sx >= 0.0f && sx <= max_x && sy >= 0.0f && sy <= max_y) {
+          int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
+          if (x0 > last_x0) x0 = last_x0;
+          if (y0 > last_y0) y0 = last_y0;
+          const float fx = sx - static_cast<float>(x0), fy = sy - static_cast<float>(y0);
+          const std::uint8_t* p = src.data + y0 * stride + x0;
+          const float a = p[0], b = p[1], c = p[stride], d = p[stride + 1];
+          const float top = a + fx * (b - a), bottom = c + fx * (d - c);
+          value = static_cast<std::uint8_t>(top + fy * (bottom - top) + 0.5f);
+          ok = 255;
+        }
+      }
+      out[x] = value;
+      if (valid) valid[x] = ok;
+    }
+  }
+  return true;
+}
+
+}  // namespace loom

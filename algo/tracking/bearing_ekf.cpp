@@ -1,0 +1,149 @@
+// Seed 001, sections I and III.2: the bearing / angular-size EKF (see the
+// header for the model, the choices and where it departs from the seed).
+#include "algo/tracking/bearing_ekf.hpp"
+
+#include <cmath>
+
+#include "algo/tracking/kalman_update.hpp"
+
+namespace loom {
+
+namespace {
+
+bool valid_measurement(const BearingMeasurement& z) { return z.allFinite() && z(2) > 0.0; }
+
+}  // namespace
+
+BearingMeasurement BearingEkf::measure(const BearingState& x) {
+  return BearingMeasurement(x(0) / x(2), x(1) / x(2), x(6) / x(2));
+}
+
+BearingMeasurementJacobian BearingEkf::measurement_jacobian(const BearingState& x) {
+  // u = X/Z, v = Y/Z, s = S/Z; by the quotient rule d(a/Z)/dZ = -a/Z^2.
+  const double inv_z = 1.0 / x(2);
+  const double inv_z2 = inv_z * inv_z;
+  BearingMeasurementJacobian H = BearingMeasurementJacobian::Zero();
+  H(0, 0) = inv_z;          // du/dX
+  H(0, 2) = -x(0) * inv_z2;  // du/dZ
+  H(1, 1) = inv_z;          // dv/dY
+  H(1, 2) = -x(1) * inv_z2;  // dv/dZ
+  H(2, 2) = -x(6) * inv_z2;  // ds/dZ
+  H(2, 6) = inv_z;          // ds/dS
+  return H;
+}
+
+Eigen::Matrix<double, 7, 7> BearingEkf::transition(double dt_s) {
+  Eigen::Matrix<double, 7, 7> F = Eigen::Matrix<double, 7, 7>::Identity();
+  F.block<3, 3>(0, 3) = dt_s * Eigen::Matrix3d::Identity();  // p += dt V (the -dt w is the control term)
+  return F;
+}
+
+Eigen::Matrix<double, 7, 7> BearingEkf::process_noise(double dt_s, const BearingEkfConfig& config) {
+  // Continuous white acceleration on V per axis: [q dt^3/3, q dt^2/2; q dt^2/2, q dt]
+  // on (p_i, V_i); a random walk q_S dt on S.
+  Eigen::Matrix<double, 7, 7> Q = Eigen::Matrix<double, 7, 7>::Zero();
+  const double q = config.obstacle_accel_psd_m2_per_s3;
+  const double dt2 = dt_s * dt_s;
+  for (int i = 0; i < 3; ++i) {
+    Q(i, i) = q * dt2 * dt_s / 3.0;
+    Q(i, i + 3) = q * dt2 / 2.0;
+    Q(i + 3, i) = q * dt2 / 2.0;
+    Q(i + 3, i + 3) = q * dt_s;
+  }
+  Q(6, 6) = config.size_random_walk_m2_per_s * dt_s;
+  return Q;
+}
+
+Eigen::Matrix3d BearingEkf::measurement_noise(const BearingEkfConfig& config) {
+  const double b2 = config.bearing_noise * config.bearing_noise;
+  const double s2 = config.angular_size_noise * config.angular_size_noise;
+  return Eigen::Vector3d(b2, b2, s2).asDiagonal();
+}
+
+bool BearingEkf::initialise(const BearingMeasurement& z) {
+  if (!valid_measurement(z)) return false;
+  const double u = z(0), v = z(1), s = z(2), S = config_.prior_size_m;
+  if (!(S > 0.0)) return false;
+  const double Z = S / s;
+  x_.setZero();
+  x_ << u * Z, v * Z, Z, 0.0, 0.0, 0.0, S;
+  // g(u, v, s, S) = (u S/s, v S/s, S/s, S); J = dg/d(u, v, s, S):
+  //   dX = [S/s, 0, -u S/s^2, u/s], dY = [0, S/s, -v S/s^2, v/s],
+  //   dZ = [0, 0, -S/s^2, 1/s],     dS = [0, 0, 0, 1].
+  Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
+  J(0, 0) = S / s;
+  J(0, 2) = -u * S / (s * s);
+  J(0, 3) = u / s;
+  J(1, 1) = S / s;
+  J(1, 2) = -v * S / (s * s);
+  J(1, 3) = v / s;
+  J(2, 2) = -S / (s * s);
+  J(2, 3) = 1.0 / s;
+  J(3, 3) = 1.0;
+  const double b2 = config_.bearing_noise * config_.bearing_noise;
+  const double s2 = config_.angular_size_noise * config_.angular_size_noise;
+  const double S2 = config_.prior_size_std_m * config_.prior_size_std_m;
+  const Eigen::Matrix4d input_cov = Eigen::Vector4d(b2, b2, s2, S2).asDiagonal();
+  const Eigen::Matrix4d pos_size_cov = J * input_cov * J.transpose();  // over (X, Y, Z, S)
+  P_.setZero();
+  constexpr int kIndex[4] = {0, 1, 2, 6};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) P_(kIndex[r], kIndex[c]) = pos_size_cov(r, c);
+  const double v2 = config_.prior_obstacle_speed_std_mps * config_.prior_obstacle_speed_std_mps;
+  P_.block<3, 3>(3, 3) = v2 * Eigen::Matrix3d::Identity();
+  if (!x_.allFinite() || !P_.allFinite()) {
+    x_.setZero();
+    P_.setIdentity();
+    return false;
+  }
+  own_velocity_mps_.setZero();
+  initialised_ = true;
+  return true;
+}
+
+bool BearingEkf::predict(double dt_s, const Eigen::Vector3d& own_velocity_mps) {
+  if (!initialised_ || !std::isfinite(dt_s) || dt_s < 0.0 || !own_velocity_mps.allFinite()) return false;
+  const Eigen::Matrix<double, 7, 7> F = transition(dt_s);
+  BearingState x_new = F * x_;
+  x_new.head<3>() -= dt_s * own_velocity_mps;  // control input: the camera moves by w dt
+  if (!kalman_commit_prediction<7>(&x_, &P_, x_new, F, process_noise(dt_s, config_))) return false;
+  own_velocity_mps_ = own_velocity_mps;
+  return true;
+}
+
+bool BearingEkf::innovation(const BearingMeasurement& z, BearingMeasurement* y, Eigen::Matrix3d* S) const {
+  if (!initialised_ || !valid_measurement(z) || !(x_(2) >= config_.min_depth_m)) return false;
+  const BearingMeasurementJacobian H = measurement_jacobian(x_);
+  *y = z - measure(x_);
+  *S = H * P_ * H.transpose() + measurement_noise(config_);
+  return true;
+}
+
+double BearingEkf::mahalanobis_squared(const BearingMeasurement& z) const {
+  BearingMeasurement y;
+  Eigen::Matrix3d S;
+  if (!innovation(z, &y, &S)) return -1.0;
+  return loom::mahalanobis_squared<3>(y, S);
+}
+
+bool BearingEkf::update(const BearingMeasurement& z) {
+  if (!initialised_ || !valid_measurement(z) || !(x_(2) >= config_.min_depth_m)) return false;
+  const BearingMeasurement y = z - measure(x_);
+  if (!kalman_update_joseph<7, 3>(&x_, &P_, y, measurement_jacobian(x_), measurement_noise(config_))) return false;
+  if (x_(2) < config_.min_depth_m) x_(2) = config_.min_depth_m;
+  if (x_(6) < config_.min_size_m) x_(6) = config_.min_size_m;
+  return true;
+}
+
+double BearingEkf::time_to_contact_s() const {
+  const double closing_mps = -relative_velocity_mps()(2);  // Z decreases when closing
+  return closing_mps > 0.0 ? x_(2) / closing_mps : -1.0;
+}
+
+BearingMeasurement bearing_from_box(double cx_px, double cy_px, double w_px, double h_px, double fx_px, double fy_px,
+                                    double cx0_px, double cy0_px) {
+  return BearingMeasurement((cx_px - cx0_px) / fx_px, (cy_px - cy0_px) / fy_px,
+                            std::sqrt((w_px / fx_px) * (h_px / fy_px)));
+}
+
+}  // namespace loom

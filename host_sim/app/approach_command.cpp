@@ -1,0 +1,106 @@
+#include "host_sim/app/approach_command.hpp"
+
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <string>
+
+#include "host_sim/render/approach_scene.hpp"
+#include "host_sim/app/detector_options.hpp"
+#include "host_sim/render/recording_writer.hpp"
+#include "host_sim/replay/replay.hpp"
+
+namespace loom::host {
+
+namespace {
+
+bool spec_from_args(const CliArgs& args, const char* default_data_dir, ApproachSpec* spec, std::string* error) {
+  const std::string data_dir = args.get("--data", default_data_dir);
+  spec->textures_dir = data_dir.empty() ? "" : data_dir + "/textures";
+  spec->width_px = static_cast<int>(args.get_double("--width", spec->width_px));
+  spec->height_px = static_cast<int>(args.get_double("--height", spec->height_px));
+  spec->fps = args.get_double("--fps", spec->fps);
+  spec->speed_mps = args.get_double("--speed", spec->speed_mps);
+  spec->start_distance_m = args.get_double("--start", spec->start_distance_m);
+  spec->end_distance_m = args.get_double("--end", spec->end_distance_m);
+  spec->duration_s = args.get_double("--duration", spec->duration_s);
+  spec->offset_x_m = args.get_double("--offset-x", spec->offset_x_m);
+  spec->offset_y_m = args.get_double("--offset-y", spec->offset_y_m);
+  spec->noise_sigma = args.get_double("--noise", spec->noise_sigma);
+  spec->seed = static_cast<std::uint32_t>(args.get_double("--seed", spec->seed));
+  spec->texture_name = args.get("--texture", spec->texture_name.c_str());
+  spec->background_texture_name = args.get("--background", spec->background_texture_name.c_str());
+  const std::string motion = args.get("--motion", "approach");
+  if (!parse_motion(motion.c_str(), &spec->motion)) {
+    *error = "--motion takes approach, recede, static, lateral or yaw";
+    return false;
+  }
+  return validate(*spec, error);
+}
+
+}  // namespace
+
+int run_approach_command(const CliArgs& args, const char* default_data_dir) {
+  const std::string out = args.get("--out", "");
+  if (out.empty()) {
+    std::fprintf(stderr, "loom_sim approach: --out DIR is required\n");
+    return 2;
+  }
+  ApproachSpec spec;
+  std::string error;
+  if (!spec_from_args(args, default_data_dir, &spec, &error) || !render_approach_recording(spec, out.c_str(), &error)) {
+    std::fprintf(stderr, "loom_sim approach: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("rendered %d frames (%dx%d, %s) to %s\n", frame_count(spec), spec.width_px, spec.height_px,
+              to_string(spec.motion), out.c_str());
+  return 0;
+}
+
+int run_demo(const CliArgs& args, const char* default_data_dir) {
+  const std::string out = args.get("--out", "build/demo");
+  ::mkdir("build", 0755);
+  ::mkdir(out.c_str(), 0755);
+  ApproachSpec spec;
+  std::string error;
+  if (!spec_from_args(args, default_data_dir, &spec, &error)) {
+    std::fprintf(stderr, "loom_sim: %s\n", error.c_str());
+    return 2;
+  }
+  const std::string recording = out + "/recording";
+  std::printf("Loom demo: a %.1f m x %.1f m textured obstacle ('%s'), approached at %.1f m/s from %.1f m,\n"
+              "seen by a %dx%d camera with a %.0f deg diagonal field of view at %.0f frames/s.\n\n",
+              spec.obstacle_width_m, spec.obstacle_height_m, spec.texture_name.c_str(), spec.speed_mps,
+              spec.start_distance_m, spec.width_px, spec.height_px, spec.fov_diag_deg, spec.fps);
+  if (!render_approach_recording(spec, recording.c_str(), &error)) {
+    std::fprintf(stderr, "loom_sim: %s\n", error.c_str());
+    return 1;
+  }
+  ReplayOptions options;
+  options.recording_dir = recording;
+  options.out_dir = out + "/replay";
+  options.frame_rate_hz = spec.fps;
+  if (!detector_config_from_args(args, &options.detector, &error)) {
+    std::fprintf(stderr, "loom_sim: %s\n", error.c_str());
+    return 2;
+  }
+  ReplaySummary summary;
+  if (!run_replay(options, &summary, &error)) {
+    std::fprintf(stderr, "loom_sim: replay failed: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("\n");
+  if (summary.first_obstacle_frame < 0) {
+    std::printf("RESULT: the obstacle was NOT detected (%d frames replayed).\n", summary.frames);
+    return 1;
+  }
+  const FrameTruth truth = truth_at(spec, static_cast<int>(summary.first_obstacle_frame) - 1);
+  std::printf("RESULT: obstacle detected at frame %lld of %d: true distance %.2f m, true time to contact %.2f s\n"
+              "        (%d obstacle frames, %d hover frames). Detections: %s/replay/detections.csv, pictures: "
+              "%s/replay/pictures/\n",
+              summary.first_obstacle_frame, summary.frames, truth.distance_m, truth.ttc_s, summary.obstacle_frames,
+              summary.hover_frames, out.c_str(), out.c_str());
+  return 0;
+}
+
+}  // namespace loom::host

@@ -1,0 +1,122 @@
+// See fly_command.hpp.
+#include "host_sim/app/fly_command.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
+
+#include "host_sim/flight/flight_plot.hpp"
+
+namespace loom::host {
+
+void print_task_times(const FlightResult& result, std::FILE* out) {
+  std::fprintf(out, "%-10s %8s %10s %10s %10s %9s\n", "task", "runs", "mean_us", "max_us", "budget_us", "overruns");
+  for (const FlightResult::TaskTimes& t : result.tasks)
+    std::fprintf(out, "%-10s %8u %10lld %10lld %10lld %9u\n", t.name, t.stats.runs,
+                 static_cast<long long>(t.stats.mean_time_us()), static_cast<long long>(t.stats.max_time_us),
+                 static_cast<long long>(t.budget_us), t.stats.overruns);
+}
+
+bool write_flight_records(const std::string& out_dir, const Scenario& scenario, const FlightResult& result,
+                          std::string* error) {
+  if (::mkdir(out_dir.c_str(), 0755) != 0 && errno != EEXIST) {
+    *error = "cannot create " + out_dir;
+    return false;
+  }
+  std::FILE* csv = std::fopen((out_dir + "/trajectory.csv").c_str(), "w");
+  if (csv == nullptr) {
+    *error = "cannot write " + out_dir + "/trajectory.csv";
+    return false;
+  }
+  std::fprintf(csv,
+               "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad,phase,obstacle,nearest_object,"
+               "nearest_distance_m,keypoints,kept,ttc_s,margin,ratio_c,relative_ratio_c,trigger\n");
+  for (const FlightSample& s : result.samples)
+    std::fprintf(csv, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%s,%d,%d,%.3f,%d,%d,%.3f,%.3f,%.4f,%.4f,%s\n",
+                 s.t_s, s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2], s.velocity_ned_mps[0],
+                 s.velocity_ned_mps[1], s.velocity_ned_mps[2], s.roll_rad, s.pitch_rad, s.yaw_rad, to_string(s.phase),
+                 s.obstacle ? 1 : 0, s.nearest_object, s.nearest_distance_m, s.keypoints, s.kept, s.ttc_s, s.margin,
+                 s.ratio_c, s.relative_ratio_c, to_string(s.trigger));
+  const bool csv_ok = std::fclose(csv) == 0;
+
+  std::FILE* log = std::fopen((out_dir + "/events.log").c_str(), "w");
+  if (log == nullptr || !csv_ok) {
+    if (log != nullptr) std::fclose(log);
+    *error = "cannot write the flight records in " + out_dir;
+    return false;
+  }
+  for (const std::string& line : result.events) std::fprintf(log, "%s\n", line.c_str());
+  std::fprintf(log, "end=%s success=%d duration_s=%.2f frames=%d false_alarm_frames=%d\n", to_string(result.end),
+               result.success ? 1 : 0, result.duration_s, result.frames, result.false_alarm_frames);
+  std::fclose(log);
+
+  std::FILE* budget = std::fopen((out_dir + "/budget.txt").c_str(), "w");
+  if (budget != nullptr) {
+    print_task_times(result, budget);
+    std::fclose(budget);
+  }
+  std::FILE* scn = std::fopen((out_dir + "/scenario.scn").c_str(), "w");
+  if (scn != nullptr) {
+    std::fputs(describe(scenario).c_str(), scn);
+    std::fclose(scn);
+  }
+
+  PlotInput plot;
+  plot.title = scenario.name + " (" + to_string(result.end) + ")";
+  PlotTrajectory trajectory;
+  trajectory.label = scenario.name;
+  for (const FlightSample& s : result.samples)
+    trajectory.samples.push_back(TrajectorySample{s.t_s, s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]});
+  plot.trajectories.push_back(trajectory);
+  plot.obstacles = scenario.world.objects;
+  plot.waypoints_ned.push_back(scenario.start_ned);
+  for (const NedPoint& p : scenario.waypoints_ned) plot.waypoints_ned.push_back(p);
+  return write_flight_plots(out_dir, "", plot, error);
+}
+
+int run_fly_command(const CliArgs& args, const std::string& default_data_dir) {
+  const std::string scenario_path = args.get("--scenario", "");
+  const std::string out_dir = args.get("--out", "");
+  if (scenario_path.empty() || out_dir.empty()) {
+    std::fprintf(stderr, "loom_sim fly: --scenario FILE and --out OUT are required\n");
+    return 2;
+  }
+  const double seed = args.get_double("--seed", 1.0);
+  if (!(seed >= 0.0 && seed <= 4294967295.0)) {
+    std::fprintf(stderr, "loom_sim fly: --seed needs a number in [0, 2^32)\n");
+    return 2;
+  }
+  Scenario scenario;
+  std::string error;
+  if (!load_scenario_file(scenario_path, static_cast<std::uint32_t>(seed), &scenario, &error)) {
+    std::fprintf(stderr, "loom_sim fly: %s\n", error.c_str());
+    return 2;
+  }
+  FlightOptions options;
+  const std::string data_dir = args.get("--data", default_data_dir.c_str());
+  options.textures_dir = args.get("--textures", data_dir.empty() ? "" : (data_dir + "/textures").c_str());
+  struct stat st {};
+  if (!options.textures_dir.empty() && ::stat(options.textures_dir.c_str(), &st) != 0) {
+    std::printf("textures: %s not found, procedural textures instead\n", options.textures_dir.c_str());
+    options.textures_dir.clear();
+  }
+  options.event_log = args.has("--quiet") ? nullptr : stdout;
+  FlightResult result;
+  if (!fly_scenario(scenario, options, &result, &error)) {
+    std::fprintf(stderr, "loom_sim fly: %s\n", error.c_str());
+    return 1;
+  }
+  if (!write_flight_records(out_dir, scenario, result, &error)) {
+    std::fprintf(stderr, "loom_sim fly: %s\n", error.c_str());
+    return 1;
+  }
+  print_task_times(result, stdout);
+  const double sim_fps = result.frames / std::max(1e-9, result.render_wall_s + result.app_wall_s);
+  std::printf("RESULT: %s, %s after %.1f s (%d frames, %.0f simulated frames/s); records in %s\n",
+              result.success ? "success" : "failure", to_string(result.end), result.duration_s, result.frames,
+              sim_fps, out_dir.c_str());
+  return result.success ? 0 : 3;
+}
+
+}  // namespace loom::host

@@ -1,0 +1,127 @@
+// loom_sim: the host tools over the firmware app and the simulation port.
+//   loom_sim [--out DIR]          the demo: a closed-loop flight around an obstacle (host_sim/scenarios/demo.scn)
+//   loom_sim detect-demo          render an approach, replay it, report the detection
+//   loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures] [detector options]
+//   loom_sim approach --out DIR [--width --height --fps --speed --start --end --motion ...]
+//   loom_sim bench [--data DIR] [--frames N]
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "host_sim/app/approach_command.hpp"
+#include "host_sim/app/bench.hpp"
+#include "host_sim/app/cli_args.hpp"
+#include "host_sim/app/detector_options.hpp"
+#include "host_sim/app/intruders_command.hpp"
+#include "host_sim/app/motion_eval_command.hpp"
+#include "host_sim/flight/campaign.hpp"
+#include "host_sim/app/fly_command.hpp"
+#include "host_sim/replay/replay.hpp"
+
+#ifndef LOOM_SCENARIO_DIR
+#define LOOM_SCENARIO_DIR "host_sim/scenarios"
+#endif
+#ifndef LOOM_DEFAULT_DATA_DIR
+#define LOOM_DEFAULT_DATA_DIR ""
+#endif
+
+namespace {
+
+void usage() {
+  std::printf(
+      "usage:\n"
+      "  loom_sim [--out DIR]              demo: a closed-loop flight around an obstacle, with its plots\n"
+      "  loom_sim detect-demo              render a synthetic approach, replay it, report the detection\n"
+      "  loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures]\n"
+      "  loom_sim approach --out DIR [--width PX --height PX --fps HZ --speed MPS --start M --end M\n"
+      "                    --motion approach|recede|static|lateral|yaw --texture NAME --noise SIGMA --seed N]\n"
+      "  loom_sim bench [--data DIR] [--frames N]\n"
+      "  loom_sim intruders --out DIR [--sequences N --frames-per-sequence K --seed S --width PX --height PX\n"
+      "                     --static]   moving-object sequences with truth boxes (default 12 x 180, 320x240)\n"
+      "  loom_sim motion-eval --recording DIR --out OUT   score OUT/tracks.csv against DIR/truth.csv\n"
+      "  loom_sim campaign --flights N --seed S --out OUT [--jobs J]\n"
+      "  loom_sim fly --scenario FILE --out OUT [--seed S] [--textures DIR] [--quiet]\n"
+      "detector options (replay, demo): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
+      "  --interval-s S --ttc-threshold-s S --relative-ttc-threshold-s S (0: off) --ratio R\n"
+      "  --area-threshold A --size-threshold S --camera-fov-deg D (diagonal field of view of the camera)\n"
+      "data: --data DIR (default %s)\n",
+      LOOM_DEFAULT_DATA_DIR);
+}
+
+// The demo: one closed-loop flight around a person-sized panel
+// (host_sim/scenarios/demo.scn), its records and plots in --out (default
+// ./loom-demo-flight).
+int run_flight_demo(const loom::host::CliArgs& args) {
+  const std::string scenario = std::string(LOOM_SCENARIO_DIR) + "/demo.scn";
+  const std::string out = args.get("--out", "loom-demo-flight");
+  std::string seed = args.get("--seed", "1");
+  std::string words[] = {"loom_sim", "fly", "--scenario", scenario, "--out", out, "--seed", seed};
+  char* argv[sizeof words / sizeof words[0]];
+  for (std::size_t i = 0; i < sizeof words / sizeof words[0]; ++i) argv[i] = words[i].data();
+  const loom::host::CliArgs fly_args(static_cast<int>(sizeof argv / sizeof argv[0]), argv, 2);
+  std::printf("demo: the firmware app flies %s in closed loop (renderer, vehicle model, autopilot link)\n",
+              scenario.c_str());
+  const int rc = loom::host::run_fly_command(fly_args, LOOM_DEFAULT_DATA_DIR);
+  if (rc == 0 || rc == 3)
+    std::printf("plots: %s/top.svg %s/front.svg %s/side.svg; trajectory %s/trajectory.csv; events %s/events.log\n",
+                out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+  return rc;
+}
+
+int run_replay_command(const loom::host::CliArgs& args) {
+  loom::host::ReplayOptions options;
+  options.recording_dir = args.get("--recording", "");
+  options.out_dir = args.get("--out", "");
+  if (options.recording_dir.empty() || options.out_dir.empty()) {
+    std::fprintf(stderr, "loom_sim replay: --recording DIR and --out OUT are required\n");
+    return 2;
+  }
+  options.frame_rate_hz = args.get_double("--fps", options.frame_rate_hz);
+  options.write_pictures = !args.has("--no-pictures");
+  std::string error;
+  if (!(options.frame_rate_hz > 0) ||
+      !loom::host::detector_config_from_args(args, &options.detector, &error)) {
+    std::fprintf(stderr, "loom_sim replay: %s\n", error.empty() ? "--fps needs a positive number" : error.c_str());
+    return 2;
+  }
+  loom::host::ReplaySummary summary;
+  if (!loom::host::run_replay(options, &summary, &error)) {
+    std::fprintf(stderr, "loom_sim replay: %s\n", error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // One OpenCV thread, as in flight (the firmware app sets it too); the
+  // benchmark calls the detector directly and must time the same thing.
+  cv::setNumThreads(0);
+  const char* command = argc >= 2 && std::strncmp(argv[1], "--", 2) != 0 ? argv[1] : "";
+  const int first = command[0] != '\0' ? 2 : 1;
+  const loom::host::CliArgs args(argc, argv, first);
+  if (args.has("--help") || args.has("-h")) {
+    usage();
+    return 0;
+  }
+  if (std::strcmp(command, "") == 0) return run_flight_demo(args);
+  if (std::strcmp(command, "detect-demo") == 0) return loom::host::run_demo(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "replay") == 0) return run_replay_command(args);
+  if (std::strcmp(command, "approach") == 0) return loom::host::run_approach_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "campaign") == 0) return loom::host::run_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "fly") == 0) return loom::host::run_fly_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "intruders") == 0) return loom::host::run_intruders_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "motion-eval") == 0) return loom::host::run_motion_eval_command(args);
+  if (std::strcmp(command, "bench") == 0) {
+    loom::host::BenchOptions options;
+    options.data_dir = args.get("--data", LOOM_DEFAULT_DATA_DIR);
+    options.synthetic_frames = static_cast<int>(args.get_double("--frames", options.synthetic_frames));
+    return loom::host::run_bench(options);
+  }
+  std::fprintf(stderr, "loom_sim: unknown command '%s'\n", command);
+  usage();
+  return 2;
+}

@@ -1,0 +1,212 @@
+// See motion_eval_command.hpp.
+#include "host_sim/app/motion_eval_command.hpp"
+
+#include "host_sim/replay/replay.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+namespace loom::host {
+namespace {
+
+bool is_file(const std::string& path) {
+  struct stat info {};
+  return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
+}
+
+// seq_* sub-folders of dir that hold a truth.csv, sorted by name.
+std::vector<std::string> sequence_folders(const std::string& dir) {
+  std::vector<std::string> names;
+  if (DIR* listing = ::opendir(dir.c_str())) {
+    while (const dirent* entry = ::readdir(listing)) {
+      if (std::strncmp(entry->d_name, "seq_", 4) == 0 && is_file(dir + "/" + entry->d_name + "/truth.csv")) {
+        names.emplace_back(entry->d_name);
+      }
+    }
+    ::closedir(listing);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string number(double value) {
+  if (std::isnan(value)) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6f", value);
+  return text;
+}
+
+// motion_score.txt: the settings, the summary line, then every number as "key = value".
+std::string score_text(const std::string& recording, const std::string& tracks, const TrackScoreConfig& config,
+                       const TrackScore& s, const std::string& per_sequence) {
+  char settings[256];
+  std::snprintf(settings, sizeof settings, "iou_threshold = %g\nmin_size_px = %g\nmax_gap_frames = %d\n",
+                config.iou_threshold, config.min_size_px, config.max_gap_frames);
+  std::string text = "# loom_sim motion-eval: tracks scored against truth boxes (host_sim/scoring/track_score.hpp)\n";
+  text += "recording = " + recording + "\ntracks = " + tracks + "\n" + settings;
+  text += per_sequence;
+  text += "summary = " + summary_line(s) + "\n";
+  const std::pair<const char*, std::string> fields[] = {
+      {"sequences", std::to_string(s.sequences)},
+      {"truth_has_ids", s.truth_has_ids ? "1" : "0"},
+      {"recall", number(s.recall)},
+      {"precision", number(s.precision)},
+      {"mota", number(s.mota)},
+      {"id_switches", std::to_string(s.id_switches)},
+      {"fragmentations", std::to_string(s.fragmentations)},
+      {"gaps", std::to_string(s.gaps)},
+      {"gaps_bridged", std::to_string(s.gaps_bridged)},
+      {"continuity", number(s.continuity)},
+      {"sized_recall", number(s.sized_recall)},
+      {"sized_precision", number(s.sized_precision)},
+      {"lenient_recall", number(s.lenient_recall)},
+      {"lenient_precision", number(s.lenient_precision)},
+      {"gt_boxes", std::to_string(s.gt_boxes)},
+      {"hypotheses", std::to_string(s.hypotheses)},
+      {"matches", std::to_string(s.matches)},
+      {"misses", std::to_string(s.misses)},
+      {"false_positives", std::to_string(s.false_positives)},
+      {"sized_gt_boxes", std::to_string(s.sized_gt_boxes)},
+      {"sized_matches", std::to_string(s.sized_matches)},
+      {"sized_hypotheses", std::to_string(s.sized_hypotheses)},
+      {"track_ids", std::to_string(s.track_ids)},
+      {"false_track_ids", std::to_string(s.false_track_ids)},
+      {"lenient_truth_boxes", std::to_string(s.truth_boxes)},
+      {"lenient_track_boxes", std::to_string(s.track_boxes)},
+      {"lenient_truth_found", std::to_string(s.truth_found)},
+      {"lenient_tracks_right", std::to_string(s.tracks_right)},
+  };
+  for (const auto& field : fields) text += std::string(field.first) + " = " + field.second + "\n";
+  return text;
+}
+
+bool write_file(const std::string& path, const std::string& text) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  if (file == nullptr) return false;
+  std::fputs(text.c_str(), file);
+  const bool ok = std::ferror(file) == 0;
+  return std::fclose(file) == 0 && ok;
+}
+
+// Scores one recording; false with a message on stderr.
+bool score_one(const std::string& recording, const std::string& out, const TrackScoreConfig& config, TrackScore* score) {
+  const std::string tracks = out + "/tracks.csv";
+  if (!is_file(tracks)) {
+    std::fprintf(stderr, "loom_sim motion-eval: no %s (the replay writes it; run it first)\n", tracks.c_str());
+    return false;
+  }
+  std::string error;
+  if (!score_tracks_files(recording + "/truth.csv", tracks, config, score, &error)) {
+    std::fprintf(stderr, "loom_sim motion-eval: %s\n", error.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_motion_eval_scoring(const std::string& recording_dir, const std::string& out_dir) {
+  return run_motion_eval_scoring(recording_dir, out_dir, TrackScoreConfig{});
+}
+
+int run_motion_eval_scoring(const std::string& recording_dir, const std::string& out_dir,
+                            const TrackScoreConfig& config) {
+  const std::string score_path = out_dir + "/motion_score.txt";
+  if (is_file(recording_dir + "/truth.csv")) {
+    TrackScore score;
+    if (!score_one(recording_dir, out_dir, config, &score)) return 1;
+    print(score);
+    if (!write_file(score_path, score_text(recording_dir, out_dir + "/tracks.csv", config, score, ""))) {
+      std::fprintf(stderr, "loom_sim motion-eval: cannot write %s\n", score_path.c_str());
+      return 1;
+    }
+    return 0;
+  }
+  const std::vector<std::string> names = sequence_folders(recording_dir);
+  if (names.empty()) {
+    std::fprintf(stderr, "loom_sim motion-eval: %s has neither truth.csv nor seq_*/truth.csv\n",
+                 recording_dir.c_str());
+    return 1;
+  }
+  TrackScore total;
+  std::string per_sequence;
+  for (const std::string& name : names) {
+    TrackScore score;
+    const std::string recording = recording_dir + "/" + name;
+    const std::string out = out_dir + "/" + name;
+    if (!score_one(recording, out, config, &score)) return 1;
+    std::printf("%s: %s\n", name.c_str(), summary_line(score).c_str());
+    per_sequence += "sequence " + name + " = " + summary_line(score) + "\n";
+    if (!write_file(out + "/motion_score.txt", score_text(recording, out + "/tracks.csv", config, score, ""))) {
+      std::fprintf(stderr, "loom_sim motion-eval: cannot write %s/motion_score.txt\n", out.c_str());
+      return 1;
+    }
+    accumulate(score, &total);
+  }
+  std::printf("all: ");
+  print(total);
+  if (!write_file(score_path, score_text(recording_dir, out_dir + "/seq_*/tracks.csv", config, total, per_sequence))) {
+    std::fprintf(stderr, "loom_sim motion-eval: cannot write %s\n", score_path.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int run_motion_eval_command(const CliArgs& args) {
+  static const char* const kKnown[] = {"--recording", "--out", "--iou-threshold", "--min-size-px", "--max-gap-frames",
+                                       "--fps", "--score-only", nullptr};
+  const std::string unknown = args.first_unknown(kKnown);
+  const std::string recording = args.get("--recording", "");
+  const std::string out = args.get("--out", "");
+  TrackScoreConfig config;
+  config.iou_threshold = args.get_double("--iou-threshold", config.iou_threshold);
+  config.min_size_px = args.get_double("--min-size-px", config.min_size_px);
+  config.max_gap_frames = static_cast<int>(args.get_double("--max-gap-frames", config.max_gap_frames));
+  if (!unknown.empty() || recording.empty() || out.empty() || !(config.iou_threshold > 0.0) ||
+      !(config.iou_threshold <= 1.0) || !(config.min_size_px >= 0.0) || config.max_gap_frames < 1) {
+    std::fprintf(stderr, "loom_sim motion-eval: %s\n",
+                 !unknown.empty() ? ("unknown option " + unknown).c_str()
+                                  : "needs --recording DIR --out OUT; --iou-threshold in (0, 1], --min-size-px >= 0, "
+                                    "--max-gap-frames >= 1");
+    return 2;
+  }
+  // The replay through the firmware app (its motion and tracking tasks
+  // write OUT/tracks.csv), one per sequence of a set, then the scores.
+  if (!args.has("--score-only")) {
+    std::vector<std::string> sequences = sequence_folders(recording);
+    const bool is_set = !sequences.empty();
+    if (!is_set) sequences.emplace_back("");
+    ::mkdir(out.c_str(), 0755);
+    double detect_sum = 0, motion_sum = 0, motion_p90_max = 0;
+    for (const std::string& seq : sequences) {
+      ReplayOptions options;
+      options.recording_dir = is_set ? recording + "/" + seq : recording;
+      options.out_dir = is_set ? out + "/" + seq : out;
+      options.write_pictures = false;
+      options.report = nullptr;
+      options.frame_rate_hz = args.get_double("--fps", options.frame_rate_hz);
+      ReplaySummary summary;
+      std::string error;
+      if (!run_replay(options, &summary, &error)) {
+        std::fprintf(stderr, "loom_sim motion-eval: replay of %s: %s\n", options.recording_dir.c_str(), error.c_str());
+        return 1;
+      }
+      detect_sum += summary.detect_median_ms;
+      motion_sum += summary.motion_track_median_ms;
+      motion_p90_max = std::max(motion_p90_max, summary.motion_track_p90_ms);
+    }
+    const double n = double(sequences.size());
+    std::printf("replayed %zu sequence(s): frontal detect median %.2f ms; motion+track median %.2f ms, p90 up to %.2f ms "
+                "(per sequence, averaged)\n",
+                sequences.size(), detect_sum / n, motion_sum / n, motion_p90_max);
+  }
+  return run_motion_eval_scoring(recording, out, config);
+}
+
+}  // namespace loom::host

@@ -1,0 +1,393 @@
+// See campaign.hpp.
+#include "host_sim/flight/campaign.hpp"
+#include "host_sim/scoring/quantile.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "host_sim/flight/flight.hpp"
+#include "host_sim/flight/flight_plot.hpp"
+#include "host_sim/app/fly_command.hpp"
+#include "host_sim/render/texture.hpp"
+
+namespace loom::host {
+namespace {
+
+constexpr const char* kObstacleTextures = "graf1|leuvenA|board|box|box_in_scene|building|aero1";
+
+// One obstacle line of the scenario format for a class; `first` places it
+// by x, later ones by their spacing from the previous one.
+std::string obstacle_line(ObstacleClass c, bool indoor, bool untextured, bool first, double ceiling_m,
+                          SeededRandom* rng) {
+  char place[64];
+  if (first) {
+    std::snprintf(place, sizeof place, "x=6..7.5");
+  } else {
+    std::snprintf(place, sizeof place, "after=5..6");
+  }
+  char look[96];
+  if (untextured) {
+    std::snprintf(look, sizeof look, "untextured=1 grey=%d", rng->uniform_int(110, 190));
+  } else {
+    std::snprintf(look, sizeof look, "texture=%s", kObstacleTextures);
+  }
+  char line[512];
+  switch (c) {
+    case ObstacleClass::kPeople:
+      std::snprintf(line, sizeof line,
+                    "obstacle class=people shape=panel %s y=-0.3..0.3 depth=0.1 width=0.45..0.6 height=1.6..1.9 %s",
+                    place, look);
+      break;
+    case ObstacleClass::kObstacle:
+      std::snprintf(line, sizeof line,
+                    "obstacle class=obstacle shape=box %s y=-0.3..0.3 length=0.4..0.8 width=0.5..1.0 height=0.9..1.8 %s",
+                    place, look);
+      break;
+    case ObstacleClass::kPillar:
+      std::snprintf(line, sizeof line,
+                    "obstacle class=pillar shape=cylinder %s y=-0.2..0.2 diameter=0.3..0.6 height=%.2f %s", place,
+                    indoor ? ceiling_m : 4.0, look);
+      break;
+    case ObstacleClass::kTree:
+      std::snprintf(line, sizeof line,
+                    "obstacle class=tree shape=tree %s y=-0.2..0.2 diameter=0.25..0.45 height=3.5..5 crown_diameter=1.5..2.5 "
+                    "crown_height=1.2..1.5 %s",
+                    place, look);
+      break;
+    case ObstacleClass::kWall:
+      std::snprintf(line, sizeof line,
+                    "obstacle class=wall shape=panel %s y=-0.4..0.4 depth=0.15 width=1.4..2.2 height=2.4..3.0 %s", place,
+                    look);
+      break;
+    case ObstacleClass::kHanging:
+      std::snprintf(line, sizeof line,
+                    "obstacle class=hanging shape=box %s y=-0.2..0.2 bottom=1.2..1.45 length=0.3..0.5 width=2.4..3.2 "
+                    "height=0.5..0.8 %s",
+                    place, look);
+      break;
+  }
+  return line;
+}
+
+std::string header(const char* kind, const char* name, bool indoor, double fps_hz, SeededRandom* rng) {
+  char text[1024];
+  const double noise = rng->uniform(1.0, 3.0);
+  if (indoor) {
+    std::snprintf(text, sizeof text,
+                  "scenario %s\nname %s\nenvironment indoor\nlight gain=%.2f amplitude=0 period_s=6\n"
+                  "sensor noise_sigma=%.2f blur_samples=1 exposure_s=0.01\ncamera width=320 height=240 fps=%.0f fov_deg=92\n"
+                  "room min_x=-12 max_x=70 half_width=6 ceiling=3.5\ntextures ground=aero3|aero1 wall=building|box_in_scene "
+                  "ceiling=aero1|board\nspeed cruise_mps=2\n",
+                  kind, name, rng->uniform(0.85, 1.15), noise, fps_hz);
+  } else {
+    std::snprintf(text, sizeof text,
+                  "scenario %s\nname %s\nenvironment outdoor\nlight gain=%.2f amplitude=%.2f period_s=%.1f\n"
+                  "sensor noise_sigma=%.2f blur_samples=1 exposure_s=0.01\ncamera width=320 height=240 fps=%.0f fov_deg=92\n"
+                  "room min_x=-12 max_x=90 half_width=20 ceiling=30\ntextures ground=aero3|aero1 wall=building\n"
+                  "speed cruise_mps=2\n",
+                  kind, name, rng->uniform(0.8, 1.2), rng->uniform(0.1, 0.3), rng->uniform(3.0, 8.0), noise, fps_hz);
+  }
+  return text;
+}
+
+constexpr int kObstaclesPerStraightFlight = 3;
+constexpr double kUntexturedShare = 0.05;  // of walls and pillars: the paper lost 4 of 80 indoor walls (Table 1)
+// The campaign's camera rate. 30 Hz (the AR.Drone's) renders twice the
+// frames: 1000 obstacles then take about 25 minutes on the 2-core
+// machine; at 15 Hz they fit the 15-minute budget. `--fps 30` runs it at 30.
+constexpr double kCampaignCameraRate_hz = 15.0;
+
+}  // namespace
+
+std::string campaign_flight_text(int index, std::uint32_t seed, double fps_hz) {
+  SeededRandom rng(mix_seed(seed, std::uint64_t(index) + 1));
+  const bool indoor = index % 2 == 0;
+  const bool hover = index % 4 == 3;
+  char name[64];
+  std::snprintf(name, sizeof name, "campaign_%04d_%s_%s", index, hover ? "hover" : "straight", indoor ? "indoor" : "outdoor");
+  std::string text = header(hover ? "hover" : "straight", name, indoor, fps_hz, &rng);
+  const ObstacleClass indoor_classes[] = {ObstacleClass::kPeople, ObstacleClass::kObstacle, ObstacleClass::kPillar,
+                                          ObstacleClass::kWall, ObstacleClass::kHanging};
+  const ObstacleClass outdoor_classes[] = {ObstacleClass::kPeople, ObstacleClass::kObstacle, ObstacleClass::kTree,
+                                           ObstacleClass::kWall, ObstacleClass::kHanging};
+  if (hover) {
+    // Section 5.2: a walker (or a pushed obstacle) comes at the hovering
+    // vehicle and would walk through where it hovers (then stands): it
+    // must back away. One per flight, starting 6-8 m ahead.
+    text += "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=0 y=0 altitude=1.5\nhold_s 9.5\ntimeout_s 14\n";
+    const bool person = rng.uniform01() < 0.6;
+    const double x0 = rng.uniform(6.0, 8.0), speed = rng.uniform(1.0, 1.5);
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "obstacle class=%s shape=%s x=%.2f y=-0.25..0.25 %s vx=%.3f start_s=1.0 duration_s=%.2f texture=%s\n",
+                  person ? "people" : "obstacle", person ? "panel" : "box", x0,
+                  person ? "depth=0.1 width=0.45..0.6 height=1.6..1.9" : "length=0.4..0.6 width=0.5..0.9 height=1.0..1.6",
+                  -speed, (x0 + 1.0) / speed, kObstacleTextures);
+    text += line;
+    return text;
+  }
+  double length_m = 7.5 + 5.5 * (kObstaclesPerStraightFlight - 1) + 3.0;
+  char path[160];
+  std::snprintf(path, sizeof path, "start x=0 y=0 altitude=1.5 yaw_deg=0\nwaypoint x=%.1f y=0 altitude=1.5\ntimeout_s %.0f\n",
+                length_m, length_m / 2.0 * 2.2 + 10.0);
+  text += path;
+  for (int k = 0; k < kObstaclesPerStraightFlight; ++k) {
+    const ObstacleClass c = indoor ? indoor_classes[rng.uniform_int(0, 4)] : outdoor_classes[rng.uniform_int(0, 4)];
+    const bool can_be_bare = c == ObstacleClass::kWall || c == ObstacleClass::kPillar;
+    const bool bare = can_be_bare && rng.uniform01() < kUntexturedShare;
+    text += obstacle_line(c, indoor, bare, k == 0, 3.5, &rng) + "\n";
+  }
+  return text;
+}
+
+namespace {
+
+struct FlightRecord {
+  bool ok = false;
+  std::string error;
+  Scenario scenario;
+  FlightResult result;
+};
+
+struct ClassTally {
+  int situated = 0, detected = 0;
+};
+
+void mkdir_p(const std::string& dir) { ::mkdir(dir.c_str(), 0755); }
+
+}  // namespace
+
+int run_campaign_command(const CliArgs& args, const std::string& default_data_dir) {
+  const int flights = static_cast<int>(args.get_double("--flights", 200));
+  const double seed_value = args.get_double("--seed", 1);
+  const std::string out_dir = args.get("--out", "");
+  const int jobs = std::max(1, static_cast<int>(args.get_double("--jobs", 2)));
+  if (out_dir.empty() || flights <= 0 || flights > 100000 || !(seed_value >= 0 && seed_value < 4294967296.0)) {
+    std::fprintf(stderr, "loom_sim campaign: --flights N (1..100000) --seed S --out OUT [--jobs J] are required\n");
+    return 2;
+  }
+  const auto seed = static_cast<std::uint32_t>(seed_value);
+  const double fps_hz = args.get_double("--fps", kCampaignCameraRate_hz);
+  if (!(fps_hz >= 5.0 && fps_hz <= 60.0)) {
+    std::fprintf(stderr, "loom_sim campaign: --fps needs 5..60\n");
+    return 2;
+  }
+  if (args.has("--print-flight")) {  // the scenario text of one flight, for `loom_sim fly`
+    std::fputs(campaign_flight_text(static_cast<int>(args.get_double("--print-flight", 0)), seed, fps_hz).c_str(), stdout);
+    return 0;
+  }
+  mkdir_p(out_dir);
+  mkdir_p(out_dir + "/flights");
+  FlightOptions options;
+  const std::string data_dir = args.get("--data", default_data_dir.c_str());
+  options.textures_dir = data_dir.empty() ? "" : data_dir + "/textures";
+  struct stat st {};
+  if (!options.textures_dir.empty() && ::stat(options.textures_dir.c_str(), &st) != 0) {
+    std::printf("textures: %s not found, procedural textures instead\n", options.textures_dir.c_str());
+    options.textures_dir.clear();
+  }
+  options.keep_samples = true;
+
+  std::vector<FlightRecord> records(static_cast<std::size_t>(flights));
+  std::atomic<int> next{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    for (int i = next.fetch_add(1); i < flights; i = next.fetch_add(1)) {
+      FlightRecord& rec = records[std::size_t(i)];
+      const std::string text = campaign_flight_text(i, seed, fps_hz);
+      if (!parse_scenario(text, seed + std::uint32_t(i), &rec.scenario, &rec.error)) continue;
+      rec.ok = fly_scenario(rec.scenario, options, &rec.result, &rec.error);
+      if (i >= 12) rec.result.samples.clear();  // keep the trajectories of the plotted flights only
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // Per-flight and per-obstacle records.
+  std::FILE* fcsv = std::fopen((out_dir + "/flights.csv").c_str(), "w");
+  std::FILE* ocsv = std::fopen((out_dir + "/obstacles.csv").c_str(), "w");
+  if (fcsv == nullptr || ocsv == nullptr) {
+    std::fprintf(stderr, "loom_sim campaign: cannot write in %s\n", out_dir.c_str());
+    return 1;
+  }
+  std::fprintf(fcsv, "flight,name,kind,environment,success,end,duration_s,frames,false_alarm_frames,obstacles\n");
+  std::fprintf(ocsv, "flight,object,class,environment,motion,untextured,test,encountered,detected,detection_distance_m,hit\n");
+  const ObstacleClass classes[] = {ObstacleClass::kPeople, ObstacleClass::kObstacle, ObstacleClass::kPillar,
+                                   ObstacleClass::kTree, ObstacleClass::kWall, ObstacleClass::kHanging};
+  ClassTally tally[2][6][2];  // environment, class, approaching
+  ClassTally bare[2];
+  int flights_ok = 0, successes = 0, straight_ok = 0, straight_success = 0, hover_ok = 0, hover_success = 0;
+  int frames = 0, false_alarm_frames = 0, errors = 0, not_encountered = 0;
+  std::vector<double> distances;
+  std::vector<FlightResult::TaskTimes> tasks;
+  double render_s = 0.0, app_s = 0.0;
+  PlotInput fig17, fig18;
+  for (int i = 0; i < flights; ++i) {
+    FlightRecord& rec = records[std::size_t(i)];
+    if (!rec.ok) {
+      ++errors;
+      std::fprintf(stderr, "flight %d: %s\n", i, rec.error.c_str());
+      continue;
+    }
+    const Scenario& sc = rec.scenario;
+    const FlightResult& r = rec.result;
+    const bool indoor = sc.world.environment.kind == EnvironmentKind::kIndoor;
+    const bool hover = sc.kind == ScenarioKind::kHover;
+    ++flights_ok;
+    successes += r.success ? 1 : 0;
+    (hover ? hover_ok : straight_ok) += 1;
+    (hover ? hover_success : straight_success) += r.success ? 1 : 0;
+    frames += r.frames;
+    false_alarm_frames += r.false_alarm_frames;
+    render_s += r.render_wall_s;
+    app_s += r.app_wall_s;
+    if (tasks.empty()) tasks = r.tasks;
+    for (std::size_t k = 0; k < r.tasks.size() && k < tasks.size(); ++k) {
+      fw::TaskStats& a = tasks[k].stats;
+      const fw::TaskStats& b = r.tasks[k].stats;
+      a.max_time_us = std::max(a.max_time_us, b.max_time_us);
+      if (i > 0) {
+        a.runs += b.runs;
+        a.total_time_us += b.total_time_us;
+        a.overruns += b.overruns;
+        a.skips += b.skips;
+      }
+    }
+    std::fprintf(fcsv, "%d,%s,%s,%s,%d,%s,%.2f,%d,%d,%zu\n", i, sc.name.c_str(), to_string(sc.kind),
+                 indoor ? "indoor" : "outdoor", r.success ? 1 : 0, to_string(r.end), r.duration_s, r.frames,
+                 r.false_alarm_frames, sc.world.objects.size());
+    for (const ObstacleOutcome& o : r.obstacles) {
+      const SceneObject& obj = sc.world.objects[std::size_t(o.object_index)];
+      const bool approaching = obj.velocity_mps.x != 0.0 || obj.velocity_mps.y != 0.0;
+      std::fprintf(ocsv, "%d,%d,%s,%s,%s,%d,%d,%d,%d,%.3f,%d\n", i, o.object_index, to_string(o.obstacle_class),
+                   indoor ? "indoor" : "outdoor", approaching ? "approaching" : "static", o.untextured ? 1 : 0,
+                   o.test_obstacle ? 1 : 0, o.encountered ? 1 : 0, o.detected ? 1 : 0, o.detection_distance_m,
+                   o.hit ? 1 : 0);
+      if (!o.test_obstacle) continue;
+      if (!o.encountered) {
+        ++not_encountered;
+        continue;
+      }
+      ClassTally& t = o.untextured ? bare[indoor ? 0 : 1] : tally[indoor ? 0 : 1][int(o.obstacle_class)][approaching ? 1 : 0];
+      ++t.situated;
+      if (o.detected) {
+        ++t.detected;
+        if (!o.untextured) distances.push_back(o.detection_distance_m);
+      }
+    }
+    // Figs. 17-18: the first straight flights' trajectories.
+    if (!r.samples.empty() && !hover) {
+      PlotTrajectory tr;
+      tr.label = sc.name;
+      tr.colour_index = int(fig17.trajectories.size());
+      for (const FlightSample& s : r.samples)
+        tr.samples.push_back(TrajectorySample{s.t_s, s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]});
+      PlotInput& fig = indoor ? fig17 : fig18;
+      if (fig.trajectories.empty()) {
+        fig.obstacles = sc.world.objects;
+        fig.waypoints_ned.push_back(sc.start_ned);
+        for (const NedPoint& p : sc.waypoints_ned) fig.waypoints_ned.push_back(p);
+        fig.title = std::string("campaign flight ") + sc.name;
+        fig.trajectories.push_back(tr);
+        std::string plot_error;
+        write_flight_plots(out_dir, indoor ? "indoor_" : "outdoor_", fig, &plot_error);
+        std::FILE* scn = std::fopen((out_dir + "/flights/" + sc.name + ".scn").c_str(), "w");
+        if (scn != nullptr) {
+          std::fputs(describe(sc).c_str(), scn);
+          std::fclose(scn);
+        }
+      }
+    }
+  }
+  std::fclose(fcsv);
+  std::fclose(ocsv);
+
+  // Table 1.
+  std::FILE* outs[2] = {stdout, std::fopen((out_dir + "/summary.txt").c_str(), "w")};
+  int total_situated = 0, total_detected = 0;
+  for (std::FILE* out : outs) {
+    if (out == nullptr) continue;
+    std::fprintf(out, "\nTable 1 (simulation): detection per class (textured obstacles)\n");
+    std::fprintf(out, "%-8s %-9s %-12s %9s %9s %7s %9s\n", "env", "class", "motion", "situated", "detected", "failed",
+                 "accuracy");
+    total_situated = total_detected = 0;
+    for (int e = 0; e < 2; ++e) {
+      int env_s = 0, env_d = 0;
+      for (ObstacleClass c : classes) {
+        for (int m = 0; m < 2; ++m) {
+          const ClassTally& t = tally[e][int(c)][m];
+          if (t.situated == 0) continue;
+          std::fprintf(out, "%-8s %-9s %-12s %9d %9d %7d %8.1f%%\n", e == 0 ? "indoor" : "outdoor", to_string(c),
+                       m ? "approaching" : "static", t.situated, t.detected, t.situated - t.detected,
+                       100.0 * t.detected / t.situated);
+          env_s += t.situated;
+          env_d += t.detected;
+        }
+      }
+      if (env_s > 0)
+        std::fprintf(out, "%-8s %-9s %-12s %9d %9d %7d %8.1f%%\n", e == 0 ? "indoor" : "outdoor", "all", "", env_s,
+                     env_d, env_s - env_d, 100.0 * env_d / env_s);
+      total_situated += env_s;
+      total_detected += env_d;
+    }
+    std::fprintf(out, "%-8s %-9s %-12s %9d %9d %7d %8.1f%%\n", "total", "", "", total_situated, total_detected,
+                 total_situated - total_detected, total_situated ? 100.0 * total_detected / total_situated : 0.0);
+    std::fprintf(out, "\nUntextured walls and pillars (the paper's Fig. 15 failure case), on their own:\n");
+    for (int e = 0; e < 2; ++e)
+      if (bare[e].situated > 0)
+        std::fprintf(out, "%-8s untextured situated=%d detected=%d failed=%d accuracy=%.1f%%\n",
+                     e == 0 ? "indoor" : "outdoor", bare[e].situated, bare[e].detected,
+                     bare[e].situated - bare[e].detected, 100.0 * bare[e].detected / bare[e].situated);
+    std::fprintf(out, "test obstacles never in view (the flight ended before them): %d\n", not_encountered);
+
+    std::fprintf(out, "\nTable 3 (simulation): avoidance\n%-10s %8s %8s %8s %9s\n", "scenario", "flights", "success",
+                 "failure", "accuracy");
+    std::fprintf(out, "%-10s %8d %8d %8d %8.1f%%\n", "straight", straight_ok, straight_success,
+                 straight_ok - straight_success, straight_ok ? 100.0 * straight_success / straight_ok : 0.0);
+    std::fprintf(out, "%-10s %8d %8d %8d %8.1f%%\n", "hover", hover_ok, hover_success, hover_ok - hover_success,
+                 hover_ok ? 100.0 * hover_success / hover_ok : 0.0);
+    std::fprintf(out, "%-10s %8d %8d %8d %8.1f%%\n", "total", flights_ok, successes, flights_ok - successes,
+                 flights_ok ? 100.0 * successes / flights_ok : 0.0);
+
+    std::vector<double> sorted = distances;
+    std::sort(sorted.begin(), sorted.end());
+    std::fprintf(out, "\nDetection distance (camera to surface at the first flag, textured obstacles, m):\n");
+    if (!sorted.empty()) {
+      auto pct = [&](double p) { return quantile_of_sorted(sorted, p); };
+      std::fprintf(out, "min=%.2f p10=%.2f median=%.2f p90=%.2f max=%.2f\n", sorted.front(), pct(0.1), pct(0.5), pct(0.9),
+                   sorted.back());
+      for (double lo = 0.0; lo < 6.0; lo += 0.5) {
+        const auto n = std::count_if(sorted.begin(), sorted.end(), [&](double d) { return d >= lo && d < lo + 0.5; });
+        std::fprintf(out, "  [%.1f, %.1f) m %5ld %s\n", lo, lo + 0.5, static_cast<long>(n),
+                     std::string(std::size_t(60.0 * double(n) / double(sorted.size())), '#').c_str());
+      }
+    }
+    std::fprintf(out, "\nFirmware tasks over the campaign (closed loop, host timer):\n");
+    std::fprintf(out, "%-10s %10s %10s %10s %10s %9s\n", "task", "runs", "mean_us", "max_us", "budget_us", "overruns");
+    for (const FlightResult::TaskTimes& t : tasks)
+      std::fprintf(out, "%-10s %10u %10lld %10lld %10lld %9u\n", t.name, t.stats.runs,
+                   static_cast<long long>(t.stats.mean_time_us()), static_cast<long long>(t.stats.max_time_us),
+                   static_cast<long long>(t.budget_us), t.stats.overruns);
+    std::fprintf(out, "\nflights=%d errors=%d frames=%d false_alarm_frames=%d wall_s=%.1f jobs=%d "
+                 "simulated_fps=%.1f (render %.1f ms/frame, app %.1f ms/frame)\n",
+                 flights, errors, frames, false_alarm_frames, wall, jobs, frames / std::max(wall, 1e-9),
+                 1e3 * render_s / std::max(frames, 1), 1e3 * app_s / std::max(frames, 1));
+    std::fprintf(out, "detection_accuracy=%.4f avoidance_success=%.4f obstacles=%d flights=%d\n",
+                 total_situated ? double(total_detected) / total_situated : 0.0,
+                 flights_ok ? double(successes) / flights_ok : 0.0, total_situated, flights_ok);
+  }
+  if (outs[1] != nullptr) std::fclose(outs[1]);
+  return errors == 0 ? 0 : 1;
+}
+
+}  // namespace loom::host

@@ -1,0 +1,351 @@
+// See flight.hpp.
+#include "host_sim/flight/flight.hpp"
+#include "algo/common/angles.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdarg>
+#include <cmath>
+#include <limits>
+
+#include "hal/sim/closed_loop_port.hpp"
+#include "hal/sim/host_clock.hpp"
+#include "host_sim/render/world_renderer.hpp"
+
+namespace loom::host {
+namespace {
+
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The vehicle model behind the simulated autopilot.
+class ModelVehicle final : public hal::sim::SimVehicle {
+ public:
+  explicit ModelVehicle(QuadrotorModel& model) : model_(model) {}
+  void apply_attitude(const hal::AttitudeSetpoint& setpoint) override { model_.set_attitude(setpoint); }
+  void apply_velocity(const hal::VelocitySetpoint& setpoint) override { model_.set_velocity(setpoint); }
+  void apply_command(hal::VehicleCommand command) override {
+    if (command == hal::VehicleCommand::kHover) model_.set_velocity(hal::VelocitySetpoint{});
+  }
+  hal::VehicleState state() const override { return model_.vehicle_state(); }
+
+ private:
+  QuadrotorModel& model_;
+};
+
+// The frame of the current tick, rendered by the simulator before the tick
+// (the render is the simulator's work, not the capture task's).
+class PrerenderedFrames final : public hal::sim::FrameSource {
+ public:
+  PrerenderedFrames(int width_px, int height_px)
+      : width_px_(width_px), height_px_(height_px), pixels_(std::size_t(width_px) * std::size_t(height_px)) {}
+  int width_px() const override { return width_px_; }
+  int height_px() const override { return height_px_; }
+  bool frame_at(std::int64_t /*t_us*/, const MutableGreyImage& out) override {
+    if (finished_) return false;
+    for (int y = 0; y < height_px_; ++y)
+      std::copy_n(pixels_.data() + std::size_t(y) * std::size_t(width_px_), width_px_, out.row(y));
+    return true;
+  }
+  MutableGreyImage buffer() { return MutableGreyImage{pixels_.data(), width_px_, height_px_, width_px_}; }
+  void finish() { finished_ = true; }
+
+ private:
+  int width_px_, height_px_;
+  std::vector<std::uint8_t> pixels_;
+  bool finished_ = false;
+};
+
+// Collects the app's navigation events and the detector's flags.
+class FlightSink final : public fw::DetectionSink {
+ public:
+  void on_frame(const hal::CameraFrame& /*frame*/, const ExpansionResult& /*result*/,
+                hal::VehicleCommand /*command*/) override {}
+  void on_navigation(std::int64_t /*t_us*/, const NavigatorOutput& output) override {
+    last = output;
+    events |= output.events;
+  }
+  NavigatorOutput last{};
+  std::uint32_t events = 0;
+};
+
+WorldRenderer::CameraPose camera_pose(const QuadrotorState& s) {
+  WorldRenderer::CameraPose pose;
+  pose.position_ned_m = WorldVec{s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]};
+  pose.roll_rad = s.roll_rad;
+  pose.pitch_rad = s.pitch_rad;
+  pose.yaw_rad = s.yaw_rad;
+  return pose;
+}
+
+// Does the object's projected bounding box overlap the ROI?
+bool object_in_roi(const WorldRenderer& renderer, const WorldRenderer::CameraPose& pose, const SceneObject& object,
+                   double t_s, const PixelRect& roi) {
+  const WorldBox b = object_bounds(object, t_s);
+  double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+  int in_front = 0;
+  for (int i = 0; i < 8; ++i) {
+    const WorldVec corner{(i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z};
+    ImagePoint p;
+    if (!renderer.project_point(pose, corner, &p)) continue;
+    ++in_front;
+    x0 = std::min(x0, p.x_px);
+    y0 = std::min(y0, p.y_px);
+    x1 = std::max(x1, p.x_px);
+    y1 = std::max(y1, p.y_px);
+  }
+  if (in_front == 0) return false;
+  if (in_front < 8) {  // straddles the camera plane: it fills the view on that side
+    return true;
+  }
+  return x1 >= roi.x && x0 <= roi.x + roi.width && y1 >= roi.y && y0 <= roi.y + roi.height;
+}
+
+class EventLog {
+ public:
+  EventLog(std::vector<std::string>* lines, std::FILE* out) : lines_(lines), out_(out) {}
+  __attribute__((format(printf, 3, 4))) void add(double t_s, const char* format, ...) {
+    char text[256];
+    const int n = std::snprintf(text, sizeof text, "t=%7.3f ", t_s);
+    std::va_list args;
+    va_start(args, format);
+    std::vsnprintf(text + n, sizeof text - std::size_t(n), format, args);
+    va_end(args);
+    lines_->emplace_back(text);
+    if (out_ != nullptr) std::fprintf(out_, "%s\n", text);
+  }
+
+ private:
+  std::vector<std::string>* lines_;
+  std::FILE* out_;
+};
+
+}  // namespace
+
+const char* to_string(FlightEnd end) {
+  switch (end) {
+    case FlightEnd::kGoalReached: return "goal_reached";
+    case FlightEnd::kHoverHeld: return "hover_held";
+    case FlightEnd::kCollision: return "collision";
+    case FlightEnd::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+fw::AppConfig flight_app_config(const Scenario& scenario, const fw::AppConfig& base) {
+  fw::AppConfig config = base;
+  config.width_px = scenario.camera.width_px;
+  config.height_px = scenario.camera.height_px;
+  config.camera_rate_hz = scenario.camera.fps_hz;
+  config.detector.camera_fov_diag_deg = scenario.camera.fov_diag_deg;
+  config.navigation_enabled = true;
+  // The campaign measures the frontal detector and the avoidance; the
+  // moving-obstacle tasks (measured on the intruder sets) would add about
+  // 9 ms a frame to every flight.
+  config.motion_enabled = false;
+  config.navigator.path.cruise_speed_mps = static_cast<float>(scenario.cruise_speed_mps);
+  config.navigator.avoidance.forward_speed_mps = static_cast<float>(scenario.cruise_speed_mps);
+  // Every task runs every tick whatever the host's speed (determinism);
+  // overruns and load are still counted against the camera period.
+  config.tick_budget_us = 3600LL * 1000000LL;
+  return config;
+}
+
+bool fly_scenario(const Scenario& scenario, const FlightOptions& options, FlightResult* result, std::string* error) {
+  *result = FlightResult{};
+  World world = scenario.world;
+  world.textures_dir = options.textures_dir;
+  WorldRenderer renderer;
+  if (!renderer.init(world, scenario.camera.width_px, scenario.camera.height_px, scenario.camera.fov_diag_deg, error))
+    return false;
+  if (scenario.waypoints_ned.empty()) {
+    *error = "scenario has no waypoint";
+    return false;
+  }
+
+  QuadrotorModel model(options.vehicle);
+  QuadrotorState initial;
+  initial.position_ned_m[0] = scenario.start_ned.x_m;
+  initial.position_ned_m[1] = scenario.start_ned.y_m;
+  initial.position_ned_m[2] = scenario.start_ned.z_m;
+  initial.yaw_rad = scenario.start_yaw_deg * kPi / 180.0;
+  model.reset(initial);
+
+  ModelVehicle vehicle(model);
+  hal::sim::SimAutopilot autopilot(vehicle);
+  PrerenderedFrames frames(scenario.camera.width_px, scenario.camera.height_px);
+  hal::SteppedClock schedule_clock;
+  hal::sim::HostMonotonicClock task_timer;
+  hal::sim::SimCamera camera(frames, schedule_clock);
+  FlightSink sink;
+  fw::DetectionApp app(schedule_clock, task_timer);
+  const fw::AppConfig config = flight_app_config(scenario, options.app);
+  if (!app.init(config, &camera, &autopilot, &sink)) {
+    *error = std::string("start-up failed: ") + app.error();
+    return false;
+  }
+  bool loaded = false;
+  if (scenario.kind == ScenarioKind::kHover) {
+    loaded = app.load_hover(scenario.waypoints_ned.back(), scenario.hold_duration_s);
+  } else {
+    loaded = app.load_path(scenario.start_ned, scenario.waypoints_ned.data(), int(scenario.waypoints_ned.size()));
+  }
+  if (!loaded) {
+    *error = "the app refused the mission";
+    return false;
+  }
+
+  EventLog log(&result->events, options.event_log);
+  const std::size_t object_count = world.objects.size();
+  result->obstacles.resize(object_count);
+  for (std::size_t i = 0; i < object_count; ++i) {
+    ObstacleOutcome& o = result->obstacles[i];
+    o.object_index = int(i);
+    o.obstacle_class = world.objects[i].obstacle_class;
+    o.untextured = world.objects[i].untextured;
+    o.test_obstacle = is_test_obstacle(scenario, i);
+  }
+  const WorldVec half_body{options.vehicle.body_length_m / 2.0, options.vehicle.body_width_m / 2.0,
+                           options.vehicle.body_height_m / 2.0};
+  const double period_s = 1.0 / scenario.camera.fps_hz;
+  const auto period_us = static_cast<std::int64_t>(std::llround(1e6 * period_s));
+  const auto steps_per_tick = std::max(1, int(std::lround(period_s / options.vehicle.step_s)));
+  const double step_s = period_s / steps_per_tick;
+  const int max_ticks = int(std::ceil(scenario.max_duration_s / period_s));
+  const std::uint64_t seed = world.seed;
+  bool was_obstacle = false;
+  NavPhase last_phase = NavPhase::kIdle;
+
+  for (int tick = 0; tick < max_ticks; ++tick) {
+    const double t = tick * period_s;
+    schedule_clock.set_us(std::int64_t(tick) * period_us);
+    const WorldRenderer::CameraPose pose = camera_pose(model.state());
+    const double w0 = wall_s();
+    WorldRenderer::CameraPose end_pose = pose;
+    const bool blur = world.environment.motion_blur_samples > 1;
+    if (blur) {  // the pose at the end of the exposure, at the current velocity
+      const QuadrotorState& s = model.state();
+      const double exposure_s = world.environment.exposure_s;
+      end_pose.position_ned_m.x += s.velocity_ned_mps[0] * exposure_s;
+      end_pose.position_ned_m.y += s.velocity_ned_mps[1] * exposure_s;
+      end_pose.position_ned_m.z += s.velocity_ned_mps[2] * exposure_s;
+    }
+    renderer.render(t, pose, mix_seed(seed, std::uint64_t(tick)), frames.buffer(), blur ? &end_pose : nullptr);
+    const double w1 = wall_s();
+    sink.events = 0;
+    app.tick();
+    const double w2 = wall_s();
+    result->render_wall_s += w1 - w0;
+    result->app_wall_s += w2 - w1;
+    ++result->frames;
+
+    // Truth: credit a flag to the nearest object in the ROI.
+    const ExpansionResult& r = app.detector().last();
+    // The module's Obs this tick: the detector's flag or the navigator's early warning.
+    const bool flag = r.frame_index == std::int64_t(tick) + 1 && (r.obstacle || sink.last.obstacle_seen);
+    if (flag) ++result->obstacle_frames;
+    int nearest = -1;
+    double nearest_m = options.detection_range_m;
+    for (std::size_t i = 0; i < object_count; ++i) {
+      const double d = distance_to_object_m(world.objects[i], t, pose.position_ned_m);
+      if (d > nearest_m || !object_in_roi(renderer, pose, world.objects[i], t, r.roi)) continue;
+      nearest = int(i);
+      nearest_m = d;
+    }
+    if (nearest >= 0) {
+      ObstacleOutcome& o = result->obstacles[std::size_t(nearest)];
+      o.encountered = true;
+      if (flag && !o.detected) {
+        o.detected = true;
+        o.detection_distance_m = nearest_m;
+        o.detection_t_s = t;
+        log.add(t, "detection object=%d class=%s%s true_distance_m=%.2f ttc_s=%.2f", nearest,
+                to_string(o.obstacle_class), o.untextured ? " untextured" : "", nearest_m, r.ttc_s);
+      }
+    } else if (flag) {
+      ++result->false_alarm_frames;
+      if (!was_obstacle) log.add(t, "false_alarm (no object in the ROI within %.1f m)", options.detection_range_m);
+    }
+    was_obstacle = flag;
+
+    const NavigatorOutput& nav = sink.last;
+    if (sink.events & kNavEventEpisodeStart)
+      log.add(t, "maneuver lateral=%s vertical=%s range_estimate_m=%.2f", to_string(nav.lateral),
+              to_string(nav.vertical), nav.range_estimate_m);
+    if (sink.events & kNavEventHover) log.add(t, "hover (obstacle very close or no free zone)");
+    if (sink.events & kNavEventBackward) log.add(t, "backward maneuver");
+    if (sink.events & kNavEventEpisodeEnd) log.add(t, "episode end: return to path planned");
+    if (sink.events & kNavEventWaypoint) log.add(t, "waypoint reached (%zu of %zu in the list)",
+                                                 app.navigator().path().active_index(),
+                                                 app.navigator().path().waypoints().size());
+    if (nav.phase != last_phase && (nav.phase == NavPhase::kStaleHold)) log.add(t, "stale perception: hold");
+    last_phase = nav.phase;
+
+    if (options.keep_samples) {
+      FlightSample sample;
+      const QuadrotorState& s = model.state();
+      sample.t_s = t;
+      for (int k = 0; k < 3; ++k) {
+        sample.position_ned_m[k] = s.position_ned_m[k];
+        sample.velocity_ned_mps[k] = s.velocity_ned_mps[k];
+      }
+      sample.roll_rad = s.roll_rad;
+      sample.pitch_rad = s.pitch_rad;
+      sample.yaw_rad = s.yaw_rad;
+      sample.phase = nav.phase;
+      sample.obstacle = flag;
+      sample.nearest_object = nearest;
+      sample.nearest_distance_m = nearest >= 0 ? nearest_m : -1.0;
+      sample.keypoints = r.keypoints;
+      sample.kept = r.kept;
+      sample.ttc_s = r.ttc_s;
+      sample.margin = r.margin;
+      sample.ratio_c = r.ratio_c;
+      sample.relative_ratio_c = r.relative_ratio_c;
+      sample.trigger = r.trigger;
+      result->samples.push_back(sample);
+    }
+    result->duration_s = t;
+    if (app.navigator().complete()) {
+      result->end = scenario.kind == ScenarioKind::kHover ? FlightEnd::kHoverHeld : FlightEnd::kGoalReached;
+      log.add(t, "%s", scenario.kind == ScenarioKind::kHover ? "hover held" : "goal reached");
+      break;
+    }
+
+    // The vehicle flies the period under the setpoint just sent.
+    bool hit = false;
+    for (int k = 0; k < steps_per_tick && !hit; ++k) {
+      model.step(step_s);
+      const QuadrotorState& s = model.state();
+      const WorldVec centre{s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]};
+      for (std::size_t i = 0; i < object_count; ++i) {
+        if (!body_intersects(world.objects[i], s.t_s, centre, half_body)) continue;
+        result->obstacles[i].hit = true;
+        hit = true;
+        log.add(s.t_s, "collision object=%zu class=%s", i, to_string(world.objects[i].obstacle_class));
+      }
+    }
+    if (hit) {
+      result->end = FlightEnd::kCollision;
+      break;
+    }
+    if (tick + 1 == max_ticks) log.add(t, "timeout after %.1f s", scenario.max_duration_s);
+  }
+  frames.finish();
+  result->success = result->end == FlightEnd::kGoalReached || result->end == FlightEnd::kHoverHeld;
+  result->app_counters = app.counters();
+  result->nav_counters = app.navigator().counters();
+  const fw::Scheduler& scheduler = app.scheduler();
+  for (std::size_t i = 0; i < scheduler.task_count(); ++i) {
+    FlightResult::TaskTimes times;
+    times.name = scheduler.task(i).name;
+    times.budget_us = scheduler.task(i).budget_us;
+    times.stats = scheduler.task_stats(i);
+    result->tasks.push_back(times);
+  }
+  return true;
+}
+
+}  // namespace loom::host

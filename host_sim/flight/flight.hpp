@@ -1,0 +1,105 @@
+// One closed-loop flight: the unmodified firmware app
+// (firmware/detection_app with navigation on) flies a Scenario.
+//
+//   world + vehicle pose --WorldRenderer--> frame --SimCamera-->  app
+//   QuadrotorModel <--SimAutopilot <-- velocity setpoints  <----  app
+//
+// Time: the scheduler runs on a SteppedClock advanced one camera period
+// per tick, the vehicle model integrates that period in its own 5 ms steps
+// under the setpoint the tick sent, so a flight is deterministic for a
+// scenario (and its seed). Task durations are measured with the host's
+// monotonic clock for the budget report only: the tick budget is set so
+// that no task is ever skipped, so wall time cannot change the flight.
+//
+// Truth kept for the campaign: the body (QuadrotorParams' box) is checked
+// against every object's volume at each model step; a detector flag is
+// credited to the nearest object whose projected bounds overlap the ROI
+// within detection_range_m (else it is a false-alarm frame); an object
+// is "encountered" when it has been in the ROI within that range.
+// Host tool (std::vector for the trajectory and the log).
+#pragma once
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "algo/avoidance/avoidance_navigator.hpp"
+#include "firmware/app_config.hpp"
+#include "firmware/detection_app.hpp"
+#include "firmware/scheduler.hpp"
+#include "host_sim/flight/quadrotor_model.hpp"
+#include "host_sim/flight/scenario.hpp"
+
+namespace loom::host {
+
+struct FlightOptions {
+  std::string textures_dir;          // "" = procedural textures
+  fw::AppConfig app{};               // size, rate and navigation are set from the scenario
+  QuadrotorParams vehicle{};
+  double detection_range_m = 8.0;    // attribution of flags to objects (see above)
+  bool keep_samples = true;          // trajectory (one sample per tick)
+  std::FILE* event_log = nullptr;    // events as they happen (also kept in FlightResult::events)
+};
+
+enum class FlightEnd : std::uint8_t { kGoalReached, kHoverHeld, kCollision, kTimeout };
+const char* to_string(FlightEnd end);
+
+struct FlightSample {
+  double t_s = 0.0;
+  double position_ned_m[3] = {0, 0, 0};
+  double velocity_ned_mps[3] = {0, 0, 0};
+  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+  NavPhase phase = NavPhase::kIdle;
+  bool obstacle = false;  // the detector's flag this tick
+  // Truth and the detector's view this tick (for frames.csv and tuning).
+  int nearest_object = -1;          // nearest object in the ROI within detection_range_m
+  double nearest_distance_m = -1.0;
+  int keypoints = 0, kept = 0;
+  double ttc_s = -1.0, margin = 0.0, ratio_c = 0.0, relative_ratio_c = 0.0;
+  ExpansionTrigger trigger = ExpansionTrigger::kNone;
+};
+
+struct ObstacleOutcome {
+  int object_index = 0;
+  ObstacleClass obstacle_class = ObstacleClass::kObstacle;
+  bool untextured = false;
+  bool test_obstacle = true;   // "situated in the path" (scenario flag)
+  bool encountered = false;    // was in the ROI within detection_range_m
+  bool detected = false;       // a flag was credited to it
+  double detection_distance_m = -1.0;  // camera to surface at the first credited flag
+  double detection_t_s = -1.0;
+  bool hit = false;            // the body entered its volume
+};
+
+struct FlightResult {
+  FlightEnd end = FlightEnd::kTimeout;
+  bool success = false;  // goal reached / hover held, without a collision
+  double duration_s = 0.0;
+  int frames = 0;
+  int obstacle_frames = 0;
+  int false_alarm_frames = 0;  // flags with no object in the ROI within range
+  std::vector<FlightSample> samples;
+  std::vector<std::string> events;
+  std::vector<ObstacleOutcome> obstacles;
+  fw::AppCounters app_counters{};
+  NavigatorCounters nav_counters{};
+  // Per task (table order): name and statistics, against its budget.
+  struct TaskTimes {
+    const char* name = "";
+    std::int64_t budget_us = 0;
+    fw::TaskStats stats{};
+  };
+  std::vector<TaskTimes> tasks;
+  double render_wall_s = 0.0;  // the simulator's share of the wall time
+  double app_wall_s = 0.0;     // the firmware's share
+};
+
+// Flies `scenario`; false (with a reason) only when it cannot start
+// (renderer or app start-up refused). A collision or a timeout is a result.
+bool fly_scenario(const Scenario& scenario, const FlightOptions& options, FlightResult* result, std::string* error);
+
+// The app configuration a scenario flies with (camera size and rate,
+// navigation on, cruise speed, no task ever skipped).
+fw::AppConfig flight_app_config(const Scenario& scenario, const fw::AppConfig& base);
+
+}  // namespace loom::host

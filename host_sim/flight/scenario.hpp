@@ -1,0 +1,85 @@
+// Closed-loop test scenarios read from a small text format
+// (docs/scenario-format.md). The two kinds are the flight tests of seed 000,
+// section 5.4:
+// - straight: fly a predefined straight path from the start to the goal at
+//   the cruise speed (2 m/s in the paper) with obstacles at positions the
+//   vehicle does not know, standing in the path; it must pass them
+//   left/right or over/under and regain the path;
+// - hover: hold a hover at the (last) waypoint for hold_duration_s while
+//   obstacles approach; the vehicle must back away from them.
+//
+// A file may give a value as a range `a..b` or a choice `a|b|c`; the parser
+// draws them from a SeededRandom seeded by the caller, so the same text and
+// seed give the same Scenario and a campaign varies obstacles by seed.
+// describe() writes the drawn scenario back (no ranges), and parsing that
+// text gives the same Scenario again.
+//
+// Host tool only: parsed once before a flight (std::string, std::vector).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "algo/common/capacities.hpp"
+#include "algo/avoidance/mission_path.hpp"
+#include "host_sim/render/pinhole_camera.hpp"
+#include "host_sim/render/world_scene.hpp"
+
+namespace loom::host {
+
+enum class ScenarioKind : std::uint8_t { kStraight, kHover };
+const char* to_string(ScenarioKind kind);
+
+struct ScenarioCamera {
+  int width_px = 320;
+  int height_px = 240;
+  double fps_hz = 30.0;
+  double fov_diag_deg = kDefaultDiagonalFov_deg;  // seed 000, section 3.1
+};
+
+struct Scenario {
+  std::string name;
+  ScenarioKind kind = ScenarioKind::kStraight;
+  World world;  // world.textures_dir is left "" (the caller's machine knows it)
+  // One flag per world.objects entry: true when the obstacle is a test
+  // obstacle "situated in the path" (counted in the campaign's success
+  // rate); false for scenery (e.g. a pillar off to the side).
+  std::vector<bool> obstacle_in_path;
+  NedPoint start_ned{};  // z = -altitude
+  double start_yaw_deg = 0.0;
+  // The predefined path; the last one is the goal (hover: the hover point).
+  std::vector<NedPoint> waypoints_ned;
+  double cruise_speed_mps = 2.0;  // section 5.4
+  double hold_duration_s = 0.0;   // hover: > 0; straight: 0
+  double max_duration_s = 60.0;   // a flight still running then is a timeout
+  ScenarioCamera camera;
+};
+
+// Field-by-field, exact (doubles compared with ==).
+bool operator==(const Scenario& a, const Scenario& b);
+inline bool operator!=(const Scenario& a, const Scenario& b) { return !(a == b); }
+
+// obstacle_in_path[i], true when i is past its end.
+bool is_test_obstacle(const Scenario& scenario, std::size_t object_index);
+
+// Limits of the format (host-side; a file beyond them is refused with a reason).
+inline constexpr std::size_t kMaxScenarioTextBytes = 1u << 20;
+inline constexpr std::size_t kMaxScenarioLineChars = 1024;
+inline constexpr std::size_t kMaxScenarioObstacles = 256;
+// The mission path also needs room for one detour and one rejoin waypoint.
+inline constexpr std::size_t kMaxScenarioWaypoints = static_cast<std::size_t>(cap::kMaxMissionWaypoints) - 2;
+
+// Parses `text`; ranges and choices are drawn from SeededRandom(seed), and
+// world.seed (procedural textures, sensor noise) is `seed` unless the text
+// has a render_seed line. False with "line N: reason" in *error on any
+// problem; *out is then left unchanged.
+bool parse_scenario(const std::string& text, std::uint32_t seed, Scenario* out, std::string* error);
+// Reads the file and parses it; errors read "<path>: line N: reason".
+bool load_scenario_file(const std::string& path, std::uint32_t seed, Scenario* out, std::string* error);
+
+// The concrete scenario in the same format: every value written, no ranges,
+// numbers in the shortest form that reads back exactly.
+std::string describe(const Scenario& scenario);
+
+}  // namespace loom::host

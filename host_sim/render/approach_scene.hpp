@@ -1,0 +1,174 @@
+// Synthetic approach scenes with exact truth, for the README demo and the
+// integration tests of the size-expansion detector (seed 000, Algorithm 1 and
+// Eq. 5-7).
+//
+// The scene: a fronto-parallel textured rectangle (the obstacle) and, behind
+// it, an endless textured background plane parallel to it. The pinhole
+// camera (host_sim/render/pinhole_camera.hpp, 92 deg diagonal by default) moves in
+// one of five ways: approach along its optical axis at constant speed (the
+// case the seed's thresholds are about), recede, stand still, translate
+// sideways, or yaw in place (the last four are negatives: nothing is about to
+// be hit). Frames are rendered by casting one ray per pixel, intersecting the
+// obstacle plane and the background plane, and sampling the nearer hit with
+// a mip prefilter sized by the pixel's footprint on that plane; obstacle
+// edges are antialiased by the pixel's coverage of the rectangle.
+//
+// Why this is the right truth for the seed: for a fronto-parallel plane at
+// depth Z the image scale between two frames is s = Z_before / Z_now exactly,
+// so a keypoint-size ratio (Eq. 5) should read s and a hull-area ratio (Eq. 6)
+// s^2, whatever the texture; TTC = Z / v. See docs/synthetic-approach.md.
+//
+// World frame (metres): x right, y down, z forward (the camera's axes at
+// rest); the obstacle plane is z = 0, the background plane z = background_behind_m,
+// the camera is at z = -distance. Host tool: textures use std::vector, built
+// once in ApproachScene::init; rendering a frame does not allocate.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "core/image_view.hpp"
+#include "host_sim/render/pinhole_camera.hpp"
+#include "host_sim/render/texture.hpp"
+
+namespace loom::host {
+
+enum class Motion : std::uint8_t {
+  kApproach,  // distance start -> end at speed_mps (closing)
+  kRecede,    // distance end -> start at speed_mps (opening: the approach played backwards)
+  kStatic,    // hover at start distance for duration_s
+  kLateral,   // sideways at lateral_speed_mps, at start distance, for duration_s
+  kYaw,       // rotate about the camera's vertical axis at yaw_rate_dps, for duration_s
+};
+
+const char* to_string(Motion motion);
+// "approach", "recede", "static", "lateral", "yaw". False for anything else.
+bool parse_motion(const char* text, Motion* out);
+
+struct ApproachSpec {
+  // Camera.
+  int width_px = 640;
+  int height_px = 480;
+  double fov_diag_deg = kDefaultDiagonalFov_deg;
+  double fps = 30.0;
+
+  // Motion. Lateral and yaw motions are centred on the middle of the clip:
+  // the camera is straight in front of the obstacle (offsets aside) at
+  // t = duration_s / 2, so the obstacle sweeps across the image.
+  Motion motion = Motion::kApproach;
+  double speed_mps = 2.0;          // kApproach, kRecede: along the optical axis, > 0
+  double start_distance_m = 6.0;   // camera to obstacle plane at the start (kRecede: at the end)
+  double end_distance_m = 0.6;     // kApproach stops here (kRecede starts here)
+  double duration_s = 3.0;         // kStatic, kLateral, kYaw
+  double lateral_speed_mps = 1.0;  // kLateral: + moves the camera right
+  double yaw_rate_dps = 20.0;      // kYaw: + turns the camera right
+
+  // Obstacle: centre offset from the camera's path, x right and y down.
+  double obstacle_width_m = 1.0;
+  double obstacle_height_m = 1.6;
+  double offset_x_m = 0.0;
+  double offset_y_m = 0.0;
+
+  // Textures by name (see load_named_texture): a file <textures_dir>/<name>.pgm,
+  // or the seeded procedural pattern when that is absent; "white"/"grey"/"black" are flat.
+  // The obstacle texture is fitted to cover the rectangle with square texels
+  // (centre crop); the background is mirrored-tiled, one copy per
+  // background_width_m.
+  std::string texture_name = "graf1";
+  std::string background_texture_name = "aero3";
+  std::string textures_dir;           // "" = no files: procedural patterns
+  double background_behind_m = 14.0;  // background plane distance behind the obstacle plane
+  // Width one background texture copy spans. The default keeps one copy
+  // across the 92 deg view at 20 m (no mirror seam in a straight approach)
+  // at about one texel per pixel for a 640 px texture.
+  double background_width_m = 36.0;
+
+  // Sensor.
+  double noise_sigma = 0.0;            // additive Gaussian noise, grey levels
+  double brightness_gain_per_s = 0.0;  // gain(t) = 1 + rate * t (exposure drift), then clamp
+  std::uint32_t seed = 1;              // procedural textures and noise
+
+  // Labels (DroNet's "about to hit"): 1 when the camera is closing on the
+  // plane, ttc_s <= label_ttc_s, and its path passes within vehicle_radius_m
+  // of the obstacle rectangle.
+  double label_ttc_s = 2.0;
+  double vehicle_radius_m = 0.25;
+};
+
+// Why a spec cannot be rendered, or "" (and true) when it can. A clip longer
+// than cap::kMaxRecordingFrames is refused: hal/sim could not replay it.
+bool validate(const ApproachSpec& spec, std::string* error);
+
+// Frames in the clip. kApproach/kRecede: every frame whose distance stays
+// within [end, start] (the first at start); others: round(duration * fps), at least 1.
+int frame_count(const ApproachSpec& spec);
+
+// Camera pose at time t_s: position in the world frame and yaw (radians,
+// + right). distance_m is the camera's depth in front of the obstacle plane.
+struct CameraPose {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double distance_m = 0.0;
+  double yaw_rad = 0.0;
+};
+CameraPose pose_at(const ApproachSpec& spec, double t_s);
+
+// Closing speed -d(distance)/dt (m/s): speed for kApproach, -speed for kRecede, else 0.
+double closing_speed_mps(const ApproachSpec& spec);
+
+// Per-frame truth; the CSV columns of truth.csv, in this order, then label.
+struct FrameTruth {
+  int frame = 0;                    // 1-based: the N of frame_N.pgm
+  double t_s = 0.0;                 // (frame - 1) / fps
+  double distance_m = 0.0;          // camera to obstacle plane (depth Z)
+  double ttc_s = -1.0;              // Z / closing speed; -1 when not closing
+  double obstacle_width_px = 0.0;   // projected rectangle, bounding box (not clipped to the image)
+  double obstacle_height_px = 0.0;
+  double scale_vs_prev = 1.0;       // Z(t - 1/fps) / Z(t): the linear image expansion since the previous frame
+  double obstacle_x_px = 0.0;       // projected obstacle centre (continuous image coordinates)
+  double obstacle_y_px = 0.0;
+  int label = 0;                    // see ApproachSpec label fields
+};
+
+// Truth of frame_index (0-based) without rendering.
+FrameTruth truth_at(const ApproachSpec& spec, int frame_index);
+
+// Linear image scale between two frames, Z(from) / Z(to): the expansion a
+// detector comparing frame_index_to with the frame k earlier should measure
+// (from = to - k). The ratio of hull areas is its square.
+double scale_between(const ApproachSpec& spec, int frame_index_from, int frame_index_to);
+
+// A scene built once (textures loaded, pyramids built); frames rendered from it.
+class ApproachScene {
+ public:
+  bool init(const ApproachSpec& spec, std::string* error);
+
+  const ApproachSpec& spec() const { return spec_; }
+  const PinholeCamera& camera() const { return camera_; }
+  int frame_count() const { return frame_count_; }
+  const Texture& obstacle_texture() const { return obstacle_texture_; }
+  const Texture& background_texture() const { return background_texture_; }
+
+  // Renders frame_index (0-based) into `out`, which must be exactly
+  // width_px x height_px; fills *truth when not null. False for a bad index
+  // or image size. Deterministic: the same spec and index give the same bytes.
+  bool render(int frame_index, const MutableGreyImage& out, FrameTruth* truth) const;
+
+ private:
+  ApproachSpec spec_;
+  PinholeCamera camera_;
+  Texture obstacle_texture_;
+  Texture background_texture_;
+  double obstacle_texels_per_m_ = 1.0;
+  double background_texels_per_m_ = 1.0;
+  int frame_count_ = 0;
+};
+
+// One frame without keeping a scene (loads and prefilters the textures each
+// call: fine for tests, use ApproachScene for a clip).
+bool render_frame(const ApproachSpec& spec, int frame_index, MutableGreyImage* out, FrameTruth* truth,
+                  std::string* error = nullptr);
+
+// The spec as "key = value" lines (written beside a recording for reproduction).
+std::string describe(const ApproachSpec& spec);
+
+}  // namespace loom::host

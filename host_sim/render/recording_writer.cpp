@@ -1,0 +1,166 @@
+// See recording_writer.hpp.
+#include "host_sim/render/recording_writer.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
+
+#include "hal/sim/pgm_io.hpp"
+
+namespace loom::host {
+namespace {
+
+constexpr const char* kTextFiles[] = {"timestamps.txt", "labels.txt", "truth.csv", "scene.txt"};
+
+bool fail(std::string* error, const std::string& why) {
+  if (error != nullptr) *error = why;
+  return false;
+}
+
+// mkdir -p: each missing component in turn; an existing directory is fine.
+bool make_directories(const std::string& dir, std::string* error) {
+  for (std::size_t i = 1; i <= dir.size(); ++i) {
+    if (i != dir.size() && dir[i] != '/') continue;
+    const std::string part = dir.substr(0, i);
+    if (::mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) {
+      return fail(error, "cannot create " + part + ": " + std::strerror(errno));
+    }
+  }
+  struct stat info {};
+  if (::stat(dir.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) return fail(error, dir + " is not a directory");
+  return true;
+}
+
+// frame_<digits>.pgm
+bool is_frame_file(const char* name) {
+  if (std::strncmp(name, "frame_", 6) != 0) return false;
+  const char* p = name + 6;
+  if (*p < '0' || *p > '9') return false;
+  while (*p >= '0' && *p <= '9') ++p;
+  return std::strcmp(p, ".pgm") == 0;
+}
+
+bool is_recording_file(const char* name) {
+  if (is_frame_file(name)) return true;
+  for (const char* text_file : kTextFiles) {
+    if (std::strcmp(name, text_file) == 0) return true;
+  }
+  return false;
+}
+
+bool remove_old_recording(const std::string& dir, std::string* error) {
+  DIR* listing = ::opendir(dir.c_str());
+  if (listing == nullptr) return fail(error, "cannot list " + dir + ": " + std::strerror(errno));
+  std::vector<std::string> doomed;
+  while (const dirent* entry = ::readdir(listing)) {
+    if (is_recording_file(entry->d_name)) doomed.push_back(dir + "/" + entry->d_name);
+  }
+  ::closedir(listing);
+  for (const std::string& path : doomed) {
+    if (::unlink(path.c_str()) != 0) return fail(error, "cannot remove " + path + ": " + std::strerror(errno));
+  }
+  return true;
+}
+
+std::FILE* open_text(const std::string& path, std::string* error) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  if (file == nullptr) fail(error, "cannot write " + path + ": " + std::strerror(errno));
+  return file;
+}
+
+// Closes *file (if open); true when every earlier write and the close succeeded.
+bool close_text(std::FILE** file) {
+  if (*file == nullptr) return true;
+  const bool ok = std::ferror(*file) == 0;
+  const bool closed = std::fclose(*file) == 0;
+  *file = nullptr;
+  return ok && closed;
+}
+
+}  // namespace
+
+const char* const kTruthCsvHeader =
+    "frame,t_s,distance_m,ttc_s,obstacle_width_px,obstacle_height_px,scale_vs_prev,obstacle_x_px,obstacle_y_px";
+
+bool format_truth_row(const FrameTruth& truth, char* text, int capacity) {
+  const int n = std::snprintf(text, static_cast<std::size_t>(capacity), "%d,%.6f,%.6f,%.6f,%.4f,%.4f,%.8f,%.4f,%.4f",
+                              truth.frame, truth.t_s, truth.distance_m, truth.ttc_s, truth.obstacle_width_px,
+                              truth.obstacle_height_px, truth.scale_vs_prev, truth.obstacle_x_px, truth.obstacle_y_px);
+  return n > 0 && n < capacity;
+}
+
+RecordingWriter::~RecordingWriter() { close(nullptr); }
+
+bool RecordingWriter::open(const char* dir, bool with_truth, std::string* error) {
+  close(nullptr);
+  frames_written_ = 0;
+  dir_ = dir;
+  while (dir_.size() > 1 && dir_.back() == '/') dir_.pop_back();
+  if (dir_.empty()) return fail(error, "empty recording folder name");
+  if (!make_directories(dir_, error) || !remove_old_recording(dir_, error)) return false;
+  timestamps_ = open_text(dir_ + "/timestamps.txt", error);
+  labels_ = open_text(dir_ + "/labels.txt", error);
+  truth_ = with_truth ? open_text(dir_ + "/truth.csv", error) : nullptr;
+  if (timestamps_ == nullptr || labels_ == nullptr || (with_truth && truth_ == nullptr)) {
+    close(nullptr);
+    return false;
+  }
+  if (truth_ != nullptr) std::fprintf(truth_, "%s\n", kTruthCsvHeader);
+  return true;
+}
+
+bool RecordingWriter::add_frame(const GreyImageView& image, double t_s, int label, const FrameTruth* truth,
+                                std::string* error) {
+  if (timestamps_ == nullptr) return fail(error, "recording writer is not open");
+  if ((truth_ != nullptr) != (truth != nullptr)) return fail(error, "truth row given iff opened with truth");
+  const int number = frames_written_ + 1;
+  const std::string path = dir_ + "/frame_" + std::to_string(number) + ".pgm";
+  const hal::sim::PgmError status = hal::sim::write_pgm(path.c_str(), image);
+  if (status != hal::sim::PgmError::kOk) return fail(error, path + ": " + to_string(status));
+  std::fprintf(timestamps_, "%.6f\n", t_s);
+  std::fprintf(labels_, "%d\n", label != 0 ? 1 : 0);
+  if (truth_ != nullptr) {
+    char row[256];
+    if (!format_truth_row(*truth, row, static_cast<int>(sizeof row))) return fail(error, "truth row too long");
+    std::fprintf(truth_, "%s\n", row);
+  }
+  frames_written_ = number;
+  return true;
+}
+
+bool RecordingWriter::write_text(const char* file_name, const std::string& text, std::string* error) {
+  if (dir_.empty()) return fail(error, "recording writer is not open");
+  std::FILE* file = open_text(dir_ + "/" + file_name, error);
+  if (file == nullptr) return false;
+  std::fputs(text.c_str(), file);
+  if (!close_text(&file)) return fail(error, std::string("write failed: ") + file_name);
+  return true;
+}
+
+bool RecordingWriter::close(std::string* error) {
+  bool ok = close_text(&timestamps_);
+  ok = close_text(&labels_) && ok;
+  ok = close_text(&truth_) && ok;
+  return ok || fail(error, "write failed in " + dir_);
+}
+
+bool render_approach_recording(const ApproachSpec& spec, const char* out_dir, std::string* error) {
+  ApproachScene scene;
+  if (!scene.init(spec, error)) return false;
+  RecordingWriter writer;
+  if (!writer.open(out_dir, true, error) || !writer.write_text("scene.txt", describe(spec), error)) return false;
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(spec.width_px) * static_cast<std::size_t>(spec.height_px));
+  const MutableGreyImage image{pixels.data(), spec.width_px, spec.height_px, spec.width_px};
+  for (int i = 0; i < scene.frame_count(); ++i) {
+    FrameTruth truth;
+    if (!scene.render(i, image, &truth)) return fail(error, "render failed at frame index " + std::to_string(i));
+    if (!writer.add_frame(image.view(), truth.t_s, truth.label, &truth, error)) return false;
+  }
+  return writer.close(error);
+}
+
+}  // namespace loom::host

@@ -1,0 +1,731 @@
+// See world_renderer.hpp and docs/world-renderer.md.
+#include "host_sim/render/world_renderer.hpp"
+#include "algo/common/angles.hpp"
+
+#include <algorithm>
+#include <time.h>
+
+#include <cmath>
+
+#include "hal/sim/capacities.hpp"
+
+namespace loom::host {
+namespace {
+
+// Seed stream of the sensor noise (textures use their names).
+constexpr std::uint64_t kNoiseStream = 0x574F524C444E53ull;
+// Corners closer than this to the camera plane make a part's screen
+// rectangle the whole image (its projection is unbounded).
+constexpr double kNearPlane_m = 0.01;
+// Ray components are never exactly 0 (their inverse must be finite).
+constexpr double kMinRayComponent = 1e-12;
+
+// Surface ids, one per pixel, for finding the pixels that straddle an edge.
+enum : std::uint16_t {
+  kIdNothing = 0,
+  kIdFloor,
+  kIdCeiling,
+  kIdWallMinX,
+  kIdWallMaxX,
+  kIdWallMinY,
+  kIdWallMaxY,
+  kIdBackdrop,
+  kIdSky,
+  kFirstPartId = 16,
+};
+constexpr int kIdsPerPart = 8;  // PartFace values 0..6
+
+// Sky: brightest at the horizon, darker towards the zenith (grey levels).
+constexpr double kSkyHorizonGrey = 215.0;
+constexpr double kSkyZenithDrop = 45.0;
+// The grey of a ray that leaves the room (only when the camera is outside it).
+constexpr float kNothingGrey = 128.0f;
+
+WorldVec operator+(const WorldVec& a, const WorldVec& b) { return WorldVec{a.x + b.x, a.y + b.y, a.z + b.z}; }
+WorldVec operator-(const WorldVec& a, const WorldVec& b) { return WorldVec{a.x - b.x, a.y - b.y, a.z - b.z}; }
+WorldVec operator*(const WorldVec& a, double s) { return WorldVec{a.x * s, a.y * s, a.z * s}; }
+double dot(const WorldVec& a, const WorldVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double component(const WorldVec& v, int axis) { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; }
+
+double nonzero(double v) {
+  if (v >= 0.0) return v < kMinRayComponent ? kMinRayComponent : v;
+  return v > -kMinRayComponent ? -kMinRayComponent : v;
+}
+
+bool fail(std::string* error, const std::string& why) {
+  if (error != nullptr) *error = why;
+  return false;
+}
+
+// Fixed light from above and from behind a vehicle flying +x: a face
+// turned towards -x (what the vehicle approaches) is lit fully, tops 0.9,
+// sides 0.75..0.85, backs 0.6. Linear in the normal, so a cylinder shades
+// smoothly round.
+double face_shading(const WorldVec& n) { return 0.8 - 0.2 * n.x - 0.05 * n.y - 0.1 * n.z; }
+
+WorldVec face_normal(int face) {
+  WorldVec n;
+  const double sign = (face % 2) != 0 ? 1.0 : -1.0;
+  if (face / 2 == 0) n.x = sign;
+  if (face / 2 == 1) n.y = sign;
+  if (face / 2 == 2) n.z = sign;
+  return n;
+}
+
+WorldVec box_centre(const WorldBox& b) {
+  return WorldVec{0.5 * (b.min.x + b.max.x), 0.5 * (b.min.y + b.max.y), 0.5 * (b.min.z + b.max.z)};
+}
+
+// Texels per metre that make the texture cover a width_m x height_m face
+// with square texels (the excess in one direction is cropped about the centre).
+double cover_texels_per_m(const Texture& texture, double width_m, double height_m) {
+  return std::min(texture.width_px() / width_m, texture.height_px() / height_m);
+}
+
+double lerp(double a, double b, double f) { return a + (b - a) * f; }
+
+}  // namespace
+
+// State of one render (one motion-blur sample): time, camera axes in NED,
+// the parts at that time and their screen rectangles.
+struct WorldRenderer::Frame {
+  double t_s = 0.0;
+  WorldVec origin;
+  WorldVec forward;  // camera z
+  WorldVec right;    // camera x
+  WorldVec down;     // camera y
+  double inv_focal = 0.0;
+  int visible_count = 0;
+  PlaneMap environment[kIdSky];  // by surface id (floor .. backdrop)
+};
+
+double WorldRenderer::light_gain_at(double t_s) const {
+  const Environment& e = world_.environment;
+  const double wave = e.light_period_s > 0.0 ? std::sin(2.0 * kPi * t_s / e.light_period_s) : 0.0;
+  return std::max(0.0, e.light_gain * (1.0 + e.light_amplitude * wave));
+}
+
+namespace {
+
+// Body axes in NED for ZYX Euler angles (the columns of R = Rz Ry Rx), as
+// camera axes: forward = body x, right = body y, down = body z.
+void camera_axes(const WorldRenderer::CameraPose& pose, WorldVec* forward, WorldVec* right, WorldVec* down) {
+  const double cr = std::cos(pose.roll_rad), sr = std::sin(pose.roll_rad);
+  const double cp = std::cos(pose.pitch_rad), sp = std::sin(pose.pitch_rad);
+  const double cy = std::cos(pose.yaw_rad), sy = std::sin(pose.yaw_rad);
+  *forward = WorldVec{cp * cy, cp * sy, -sp};
+  *right = WorldVec{sr * sp * cy - cr * sy, sr * sp * sy + cr * cy, sr * cp};
+  *down = WorldVec{cr * sp * cy + sr * sy, cr * sp * sy - sr * cy, cr * cp};
+}
+
+}  // namespace
+
+bool WorldRenderer::project_point(const CameraPose& pose, const WorldVec& point_ned_m, ImagePoint* out) const {
+  WorldVec forward, right, down;
+  camera_axes(pose, &forward, &right, &down);
+  const WorldVec p = point_ned_m - pose.position_ned_m;
+  return project(camera_, Vec3{dot(p, right), dot(p, down), dot(p, forward)}, out);
+}
+
+int WorldRenderer::texture_index(const std::string& key, const std::string& name, bool flat, int flat_grey,
+                                 std::string* error) {
+  for (std::size_t i = 0; i < texture_keys_.size(); ++i) {
+    if (texture_keys_[i] == key) return static_cast<int>(i);
+  }
+  Texture texture;
+  if (flat) {
+    texture.make_flat(static_cast<std::uint8_t>(std::clamp(flat_grey, 0, 255)));
+  } else if (!load_named_texture(name, world_.textures_dir, world_.seed, &texture, error)) {
+    return -1;
+  }
+  textures_.push_back(std::move(texture));
+  texture_keys_.push_back(key);
+  return static_cast<int>(textures_.size()) - 1;
+}
+
+bool WorldRenderer::init(const World& world, int width_px, int height_px, double fov_diag_deg, std::string* error) {
+  camera_ = PinholeCamera{};
+  if (width_px < 16 || height_px < 16 || width_px > cap::kMaxImageWidth_px || height_px > cap::kMaxImageHeight_px) {
+    return fail(error, "image size outside 16 px .. cap::kMaxImage{Width,Height}_px");
+  }
+  if (!(fov_diag_deg >= 1.0 && fov_diag_deg <= 170.0)) return fail(error, "fov_diag_deg outside [1, 170]");
+  const Environment& e = world.environment;
+  if (!(e.room_max_x_m > e.room_min_x_m) || !(e.room_half_width_m > 0.0) || !(e.ceiling_m > 0.0)) {
+    return fail(error, "environment: need room_max_x_m > room_min_x_m, room_half_width_m > 0, ceiling_m > 0");
+  }
+  if (!(e.ground_texels_per_m > 0.0) || !(e.wall_texels_per_m > 0.0) || !(e.backdrop_height_m > 0.0)) {
+    return fail(error, "environment: texels per metre and backdrop_height_m must be > 0");
+  }
+  if (!(e.noise_sigma >= 0.0 && e.noise_sigma <= 255.0)) return fail(error, "noise_sigma outside [0, 255]");
+  if (e.motion_blur_samples < 1 || e.motion_blur_samples > kMaxMotionBlurSamples || !(e.exposure_s >= 0.0)) {
+    return fail(error, "motion_blur_samples outside 1..kMaxMotionBlurSamples or exposure_s < 0");
+  }
+  if (!std::isfinite(e.light_gain) || !std::isfinite(e.light_amplitude) || !std::isfinite(e.light_period_s)) {
+    return fail(error, "light parameters must be finite");
+  }
+  world_ = world;
+  textures_.clear();
+  texture_keys_.clear();
+  part_looks_.clear();
+
+  const auto surface = [&](const std::string& name, double texels_per_m, SurfaceLook* look) {
+    look->texture = texture_index(name, name, false, 0, error);
+    if (look->texture < 0) return false;
+    const Texture& t = textures_[static_cast<std::size_t>(look->texture)];
+    look->texels_per_m = texels_per_m;
+    look->u_per_m = texels_per_m / t.width_px();
+    look->v_per_m = texels_per_m / t.height_px();
+    return true;
+  };
+  SurfaceLook floor, ceiling, walls;
+  if (!surface(e.ground_texture, e.ground_texels_per_m, &floor) ||
+      !surface(e.wall_texture, e.wall_texels_per_m, &walls) ||
+      !surface(e.ceiling_texture, e.ground_texels_per_m, &ceiling)) {
+    return false;
+  }
+  // Floor and ceiling tiled in x (u) and y (v); walls tiled horizontally
+  // (u to the right as seen from inside) with the texture's top at the
+  // ceiling; the backdrop centred on the mission axis with its bottom on
+  // the ground.
+  const auto plane = [&](std::uint16_t id, const SurfaceLook& look, int axis, double plane_m, int u_axis, double u0,
+                         double cu, int v_axis, double v0, double cv) {
+    PlaneMap& m = environment_maps_[id];
+    m = PlaneMap{};
+    m.texture = look.texture;
+    m.texels_per_m = look.texels_per_m;
+    m.axis = axis;
+    m.plane_m = plane_m;
+    m.u_axis = u_axis;
+    m.u0 = u0;
+    m.cu = cu;
+    m.v_axis = v_axis;
+    m.v0 = v0;
+    m.cv = cv;
+  };
+  const double wall_v0 = e.ceiling_m * walls.v_per_m;
+  plane(kIdFloor, floor, 2, 0.0, 0, 0.0, floor.u_per_m, 1, 0.0, floor.v_per_m);
+  plane(kIdCeiling, ceiling, 2, -e.ceiling_m, 0, 0.0, ceiling.u_per_m, 1, 0.0, ceiling.v_per_m);
+  plane(kIdWallMinX, walls, 0, e.room_min_x_m, 1, 0.0, -walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdWallMaxX, walls, 0, e.room_max_x_m, 1, 0.0, walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdWallMinY, walls, 1, -e.room_half_width_m, 0, 0.0, walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdWallMaxY, walls, 1, e.room_half_width_m, 0, 0.0, -walls.u_per_m, 2, wall_v0, walls.v_per_m);
+  plane(kIdBackdrop, walls, 0, e.room_max_x_m, 1, 0.5, walls.u_per_m, 2, 1.0, walls.v_per_m);
+
+  for (std::size_t i = 0; i < world_.objects.size(); ++i) {
+    const SceneObject& object = world_.objects[i];
+    if (!(object.size_m.x > 0.0 && object.size_m.y > 0.0 && object.size_m.z > 0.0) || !(object.bottom_m >= 0.0)) {
+      return fail(error, "object " + std::to_string(i) + ": sizes must be > 0 and bottom_m >= 0");
+    }
+    const int texture = object.untextured
+                            ? texture_index("flat:" + std::to_string(object.flat_grey), "", true, object.flat_grey, error)
+                            : texture_index(object.texture_name, object.texture_name, false, 0, error);
+    if (texture < 0) return false;
+    const Texture& t = textures_[static_cast<std::size_t>(texture)];
+    ObjectPart parts[kMaxObjectParts];
+    const int n = object_parts(object, 0.0, parts);
+    for (int p = 0; p < n; ++p) {
+      const WorldBox& b = parts[p].box;
+      const double sx = b.max.x - b.min.x, sy = b.max.y - b.min.y, sz = b.max.z - b.min.z;
+      double texels_per_m = object.texels_per_m;
+      if (!(texels_per_m > 0.0)) {
+        // The texture spans the largest face: the half round of a cylinder
+        // (what one view sees), else the largest of the box's three faces.
+        if (parts[p].cylinder) {
+          texels_per_m = cover_texels_per_m(t, 0.5 * kPi * 0.5 * sx, sz);
+        } else if (sy * sz >= sx * sz && sy * sz >= sx * sy) {
+          texels_per_m = cover_texels_per_m(t, sy, sz);
+        } else if (sx * sz >= sx * sy) {
+          texels_per_m = cover_texels_per_m(t, sx, sz);
+        } else {
+          texels_per_m = cover_texels_per_m(t, sx, sy);
+        }
+      }
+      SurfaceLook look;
+      look.texture = texture;
+      look.texels_per_m = texels_per_m;
+      look.u_per_m = texels_per_m / t.width_px();
+      look.v_per_m = texels_per_m / t.height_px();
+      part_looks_.push_back(look);
+    }
+  }
+  if (part_looks_.size() > static_cast<std::size_t>(kMaxWorldParts)) return fail(error, "more than kMaxWorldParts parts");
+
+  camera_ = make_pinhole_camera(width_px, height_px, fov_diag_deg);
+  column_u_.resize(static_cast<std::size_t>(width_px));
+  row_v_.resize(static_cast<std::size_t>(height_px));
+  for (int x = 0; x < width_px; ++x) column_u_[static_cast<std::size_t>(x)] = (x + 0.5 - camera_.cx_px) / camera_.focal_px;
+  for (int y = 0; y < height_px; ++y) row_v_[static_cast<std::size_t>(y)] = (y + 0.5 - camera_.cy_px) / camera_.focal_px;
+
+  const std::size_t parts = part_looks_.size();
+  const std::size_t pixels = static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px);
+  frame_parts_.assign(parts, ObjectPart{});
+  face_maps_.assign(parts * 6, PlaneMap{});
+  rects_.assign(parts, ScreenRect{});
+  visible_.assign(parts, 0);
+  active_.assign(parts, 0);
+  segment_parts_.assign(parts, 0);
+  boundaries_.assign(2 * parts + 2, 0);
+  ids_.assign(pixels, 0);
+  row_t_.assign(static_cast<std::size_t>(width_px), 0.0);
+  radiance_.assign(pixels, 0.0f);
+  accumulated_.assign(e.motion_blur_samples > 1 ? pixels : 0, 0.0f);
+  if (error != nullptr) error->clear();
+  return true;
+}
+
+// Parts at the frame's time, projected to screen rectangles (1 px margin,
+// so every ray of an edge pixel's subsamples is inside); parts entirely
+// behind the camera or off the image are not visible.
+void WorldRenderer::setup_frame(double t_s, const CameraPose& pose, Frame* frame) const {
+  frame->t_s = t_s;
+  frame->origin = pose.position_ned_m;
+  camera_axes(pose, &frame->forward, &frame->right, &frame->down);
+  frame->inv_focal = 1.0 / camera_.focal_px;
+  for (int id = kIdFloor; id < kIdSky; ++id) {
+    frame->environment[id] = environment_maps_[id];
+    prepare_plane(*frame, environment_maps_[id].plane_m, &frame->environment[id]);
+  }
+  std::size_t part = 0;
+  int visible = 0;
+  for (std::size_t i = 0; i < world_.objects.size(); ++i) {
+    ObjectPart parts[kMaxObjectParts];
+    const int n = object_parts(world_.objects[i], t_s, parts);
+    for (int p = 0; p < n; ++p, ++part) {
+      frame_parts_[part] = parts[p];
+      const SurfaceLook& look = part_looks_[part];
+      const WorldVec mid = box_centre(parts[p].box);
+      const double centre[3] = {mid.x, mid.y, mid.z};
+      const double lo[3] = {parts[p].box.min.x, parts[p].box.min.y, parts[p].box.min.z};
+      const double hi[3] = {parts[p].box.max.x, parts[p].box.max.y, parts[p].box.max.z};
+      for (int face = 0; face < 6; ++face) {
+        // Box face: the two other axes, u horizontal (y, or x on the y
+        // faces) and v down (z, or y on the top and bottom), about the
+        // face's centre.
+        PlaneMap& m = face_maps_[part * 6 + static_cast<std::size_t>(face)];
+        m.texture = look.texture;
+        m.texels_per_m = look.texels_per_m;
+        m.axis = face / 2;
+        m.plane_m = (face % 2) != 0 ? hi[m.axis] : lo[m.axis];
+        m.u_axis = m.axis == 0 ? 1 : 0;
+        m.v_axis = m.axis == 2 ? 1 : 2;
+        m.cu = look.u_per_m;
+        m.cv = look.v_per_m;
+        m.u0 = 0.5 - centre[m.u_axis] * m.cu;
+        m.v0 = 0.5 - centre[m.v_axis] * m.cv;
+        m.shading = face_shading(face_normal(face));
+        prepare_plane(*frame, m.plane_m, &m);
+      }
+      const WorldBox& b = parts[p].box;
+      double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+      int behind = 0;
+      bool unbounded = false;
+      for (int corner = 0; corner < 8; ++corner) {
+        const WorldVec c{(corner & 1) != 0 ? b.max.x : b.min.x, (corner & 2) != 0 ? b.max.y : b.min.y,
+                         (corner & 4) != 0 ? b.max.z : b.min.z};
+        const WorldVec rel = c - frame->origin;
+        const double z = dot(rel, frame->forward);
+        if (z <= 0.0) ++behind;
+        if (z < kNearPlane_m) {
+          unbounded = true;
+          continue;
+        }
+        const double px = camera_.cx_px + camera_.focal_px * dot(rel, frame->right) / z;
+        const double py = camera_.cy_px + camera_.focal_px * dot(rel, frame->down) / z;
+        x_lo = std::min(x_lo, px);
+        x_hi = std::max(x_hi, px);
+        y_lo = std::min(y_lo, py);
+        y_hi = std::max(y_hi, py);
+      }
+      if (behind == 8) continue;
+      ScreenRect r{0, 0, camera_.width_px - 1, camera_.height_px - 1};
+      if (!unbounded) {
+        r.x0 = std::max(r.x0, static_cast<int>(std::floor(std::max(x_lo, -1e6))) - 1);
+        r.y0 = std::max(r.y0, static_cast<int>(std::floor(std::max(y_lo, -1e6))) - 1);
+        r.x1 = std::min(r.x1, static_cast<int>(std::ceil(std::min(x_hi, 1e6))) + 1);
+        r.y1 = std::min(r.y1, static_cast<int>(std::ceil(std::min(y_hi, 1e6))) + 1);
+      }
+      if (r.x1 < r.x0 || r.y1 < r.y0) continue;
+      rects_[part] = r;
+      visible_[static_cast<std::size_t>(visible++)] = static_cast<int>(part);
+    }
+  }
+  frame->visible_count = visible;
+}
+
+// Nearest surface along d: the environment, then the candidate parts.
+// Divisions are the costly part of a ray here
+// (on this machine's cores most of trace's time), so the room's three exit
+// planes are compared by cross-multiplying and only the nearest is divided,
+// and 1 / d is computed only when a part's rectangle holds the pixel.
+WorldRenderer::Hit WorldRenderer::trace(const Frame& frame, const WorldVec& d, const int* candidates,
+                                        int candidate_count) const {
+  const WorldVec& o = frame.origin;
+  const Environment& e = world_.environment;
+  Hit hit;
+  if (e.kind == EnvironmentKind::kIndoor) {
+    // From inside the room a ray leaves through one face per axis, at
+    // t = gap / |d| (gap >= 0 inside); the nearest of the three.
+    const double gap_x = d.x > 0.0 ? e.room_max_x_m - o.x : o.x - e.room_min_x_m;
+    const double gap_y = d.y > 0.0 ? e.room_half_width_m - o.y : o.y + e.room_half_width_m;
+    const double gap_z = d.z > 0.0 ? -o.z : o.z + e.ceiling_m;
+    const double ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+    if (gap_x * ay <= gap_y * ax && gap_x * az <= gap_z * ax) {
+      hit = Hit{gap_x / ax, d.x > 0.0 ? kIdWallMaxX : kIdWallMinX};
+    } else if (gap_y * az <= gap_z * ay) {
+      hit = Hit{gap_y / ay, d.y > 0.0 ? kIdWallMaxY : kIdWallMinY};
+    } else {
+      hit = Hit{gap_z / az, d.z > 0.0 ? kIdFloor : kIdCeiling};
+    }
+    if (!(hit.t > 0.0)) hit = Hit{};  // the camera is outside the room
+  } else {
+    hit = Hit{1e300, kIdSky};
+    if (d.z > 0.0 && o.z < 0.0) hit = Hit{-o.z / d.z, kIdFloor};
+    if (d.x > 0.0 && o.x < e.room_max_x_m) {
+      const double tb = (e.room_max_x_m - o.x) / d.x;
+      if (tb < hit.t && o.z + tb * d.z >= -e.backdrop_height_m) hit = Hit{tb, kIdBackdrop};
+    }
+  }
+  WorldVec inv;
+  bool have_inv = false;
+  for (int i = 0; i < candidate_count; ++i) {
+    const int part = candidates[i];
+    if (!have_inv) {
+      inv = WorldVec{1.0 / d.x, 1.0 / d.y, 1.0 / d.z};
+      have_inv = true;
+    }
+    RayHit part_hit;
+    if (intersect_ray(frame_parts_[static_cast<std::size_t>(part)], o, d, inv, &part_hit) && part_hit.t < hit.t) {
+      hit.t = part_hit.t;
+      hit.id = static_cast<std::uint16_t>(kFirstPartId + part * kIdsPerPart + part_hit.face);
+    }
+  }
+  return hit;
+}
+
+// Metres of surface one pixel spans at a hit t along the pixel's ray
+// d = forward + u right + v down, on a surface of normal n: the longer of
+// the hit point's steps for one column and one row,
+//   dP/di = (t / f) (right - d s),  s = (n.right) / (n.d),  likewise down and q,
+// whose squared lengths are 1 - 2 u s + |d|^2 s^2 (right is a unit vector
+// with right.d = u, |d|^2 = 1 + u^2 + v^2). Float sqrt: the result only
+// picks a mip level.
+namespace {
+inline double footprint_m(double t, double u, double v, double s, double q, double inv_focal) {
+  const double dd = 1.0 + u * u + v * v;
+  const double longest2 = std::max(1.0 - 2.0 * u * s + dd * s * s, 1.0 - 2.0 * v * q + dd * q * q);
+  return std::fabs(t) * inv_focal * static_cast<double>(std::sqrt(static_cast<float>(std::max(longest2, 0.0))));
+}
+
+}  // namespace
+
+// The per-frame factors of a plane's footprint (footprint_m's s and q over
+// t): right_k / gap and down_k / gap, gap = plane - camera along the axis.
+void WorldRenderer::prepare_plane(const Frame& frame, double plane_m, PlaneMap* map) {
+  const double origin[3] = {frame.origin.x, frame.origin.y, frame.origin.z};
+  const double right[3] = {frame.right.x, frame.right.y, frame.right.z};
+  const double down[3] = {frame.down.x, frame.down.y, frame.down.z};
+  const double gap_m = plane_m - origin[map->axis];
+  map->gap_ok = std::fabs(gap_m) > 1e-6;
+  map->s_right = map->gap_ok ? right[map->axis] / gap_m : right[map->axis];
+  map->s_down = map->gap_ok ? down[map->axis] / gap_m : down[map->axis];
+}
+
+float WorldRenderer::shade_plane(const Frame& frame, const PlaneMap& map, double t, double u_ray, double v_ray) const {
+  const WorldVec d = pixel_ray(frame, u_ray, v_ray);
+  const double p[3] = {frame.origin.x + t * d.x, frame.origin.y + t * d.y, frame.origin.z + t * d.z};
+  const double u = map.u0 + p[map.u_axis] * map.cu;
+  const double v = map.v0 + p[map.v_axis] * map.cv;
+  double s = t * map.s_right;
+  double q = t * map.s_down;
+  if (!map.gap_ok) {  // the camera on the plane: only grazing rays, divide
+    const double d_axis[3] = {d.x, d.y, d.z};
+    const double inv_d = 1.0 / nonzero(d_axis[map.axis]);
+    s = map.s_right * inv_d;
+    q = map.s_down * inv_d;
+  }
+  const double footprint = footprint_m(t, u_ray, v_ray, s, q, frame.inv_focal);
+  const float texel = textures_[static_cast<std::size_t>(map.texture)].sample(u, v, footprint * map.texels_per_m,
+                                                                                TextureWrap::kMirror);
+  return static_cast<float>(texel * map.shading);
+}
+
+float WorldRenderer::shade(const Frame& frame, const Hit& hit, double u_ray, double v_ray) const {
+  if (hit.id == kIdNothing) return kNothingGrey;
+  if (hit.id < kIdSky) return shade_plane(frame, frame.environment[hit.id], hit.t, u_ray, v_ray);
+  const WorldVec d = pixel_ray(frame, u_ray, v_ray);
+  if (hit.id == kIdSky) {
+    const double elevation = std::clamp(-d.z / std::sqrt(dot(d, d)), 0.0, 1.0);
+    return static_cast<float>(kSkyHorizonGrey - kSkyZenithDrop * elevation);
+  }
+  const int part = (hit.id - kFirstPartId) / kIdsPerPart;
+  const int face = (hit.id - kFirstPartId) % kIdsPerPart;
+  if (face != kFaceCylinderSide) {
+    return shade_plane(frame, face_maps_[static_cast<std::size_t>(part * 6 + face)], hit.t, u_ray, v_ray);
+  }
+  // A cylinder's side: by angle round the axis (arc length from the side
+  // facing -x, + to the right as seen from there; the seam is at the back)
+  // and height.
+  const WorldBox& box = frame_parts_[static_cast<std::size_t>(part)].box;
+  const SurfaceLook& look = part_looks_[static_cast<std::size_t>(part)];
+  const WorldVec c = box_centre(box);
+  const WorldVec p = frame.origin + d * hit.t;
+  const double radius_m = 0.5 * (box.max.x - box.min.x);
+  const WorldVec n{(p.x - c.x) / radius_m, (p.y - c.y) / radius_m, 0.0};
+  const double u = 0.5 + std::atan2(n.y, -n.x) * radius_m * look.u_per_m;
+  const double v = 0.5 + (p.z - c.z) * look.v_per_m;
+  const double inv_nd = 1.0 / nonzero(dot(n, d));
+  const double footprint =
+      footprint_m(hit.t, u_ray, v_ray, dot(n, frame.right) * inv_nd, dot(n, frame.down) * inv_nd, frame.inv_focal);
+  const float texel = textures_[static_cast<std::size_t>(look.texture)].sample(u, v, footprint * look.texels_per_m,
+                                                                                 TextureWrap::kMirror);
+  return static_cast<float>(texel * face_shading(n));
+}
+
+// Ray parameter where d meets the surface `id` (extended beyond its edges:
+// a plane, or the cylinder's circle with the nearest approach when it
+// misses); negative when the surface is behind.
+double WorldRenderer::surface_t(const Frame& frame, std::uint16_t id, const WorldVec& d) const {
+  const WorldVec& o = frame.origin;
+  const Environment& e = world_.environment;
+  switch (id) {
+    case kIdNothing: return -1.0;
+    case kIdSky: return 1e300;
+    case kIdFloor: return -o.z / nonzero(d.z);
+    case kIdCeiling: return (-e.ceiling_m - o.z) / nonzero(d.z);
+    case kIdWallMinX: return (e.room_min_x_m - o.x) / nonzero(d.x);
+    case kIdWallMaxX:
+    case kIdBackdrop: return (e.room_max_x_m - o.x) / nonzero(d.x);
+    case kIdWallMinY: return (-e.room_half_width_m - o.y) / nonzero(d.y);
+    case kIdWallMaxY: return (e.room_half_width_m - o.y) / nonzero(d.y);
+    default: break;
+  }
+  const int part = (id - kFirstPartId) / kIdsPerPart;
+  const int face = (id - kFirstPartId) % kIdsPerPart;
+  const WorldBox& box = frame_parts_[static_cast<std::size_t>(part)].box;
+  if (face == kFaceCylinderSide) {
+    const WorldVec c = box_centre(box);
+    const double radius_m = 0.5 * (box.max.x - box.min.x);
+    const double ox = o.x - c.x, oy = o.y - c.y;
+    const double a = std::max(d.x * d.x + d.y * d.y, 1e-18);
+    const double b = ox * d.x + oy * d.y;
+    const double disc = b * b - a * (ox * ox + oy * oy - radius_m * radius_m);
+    return (-b - std::sqrt(std::max(disc, 0.0))) / a;
+  }
+  const int axis = face / 2;
+  const double plane = (face % 2) != 0 ? component(box.max, axis) : component(box.min, axis);
+  return (plane - component(o, axis)) / nonzero(component(d, axis));
+}
+
+WorldVec WorldRenderer::pixel_ray(const Frame& frame, double u, double v) const {
+  return WorldVec{nonzero(frame.forward.x + u * frame.right.x + v * frame.down.x),
+                  nonzero(frame.forward.y + u * frame.right.y + v * frame.down.y),
+                  nonzero(frame.forward.z + u * frame.right.z + v * frame.down.z)};
+}
+
+// A pixel straddling an edge: kWorldEdgeSamples rays sort the pixel's
+// area by the surface they see; each surface is shaded once, at the
+// centroid of its rays, and weighted by its share (box-filter coverage).
+// The rays are an n-rooks pattern (one per column and per row of an n x n
+// grid, row = 3 column mod n): an axis-aligned edge, the common case
+// (panel sides, the horizon), then gets n coverage levels, as an n x n
+// grid would give with n^2 rays. The rays are traced against the parts
+// seen by the centre rays of the pixel and its 8 neighbours only (a part
+// none of them sees is thinner than a pixel, and the centre rays miss it too).
+float WorldRenderer::edge_value(const Frame& frame, int x, int y, const int* candidates, int candidate_count) const {
+  constexpr int kSamples = kWorldEdgeSamples;
+  static_assert(kSamples % 3 != 0, "the n-rooks rows need 3 coprime with n");
+  constexpr int kMaxGroups = 8;
+  std::uint16_t ids[kMaxGroups];
+  int counts[kMaxGroups];
+  double sum_u[kMaxGroups], sum_v[kMaxGroups];
+  Hit first_hit[kMaxGroups];
+  double first_u[kMaxGroups], first_v[kMaxGroups];
+  int groups = 0;
+  const double step = frame.inv_focal / kSamples;
+  const double u0 = column_u_[static_cast<std::size_t>(x)] - 0.5 * frame.inv_focal + 0.5 * step;
+  const double v0 = row_v_[static_cast<std::size_t>(y)] - 0.5 * frame.inv_focal + 0.5 * step;
+  for (int i = 0; i < kSamples; ++i) {
+    const double u = u0 + i * step;
+    const double v = v0 + ((3 * i) % kSamples) * step;
+    const Hit hit = trace(frame, pixel_ray(frame, u, v), candidates, candidate_count);
+    int g = 0;
+    while (g < groups && ids[g] != hit.id) ++g;
+    if (g == groups) {
+      if (groups == kMaxGroups) {
+        g = kMaxGroups - 1;  // more surfaces than groups: share the last
+      } else {
+        ids[g] = hit.id;
+        counts[g] = 0;
+        sum_u[g] = sum_v[g] = 0.0;
+        first_hit[g] = hit;
+        first_u[g] = u;
+        first_v[g] = v;
+        ++groups;
+      }
+    }
+    ++counts[g];
+    sum_u[g] += u;
+    sum_v[g] += v;
+  }
+  double value = 0.0;
+  for (int g = 0; g < groups; ++g) {
+    const double u = sum_u[g] / counts[g];
+    const double v = sum_v[g] / counts[g];
+    const double t = surface_t(frame, ids[g], pixel_ray(frame, u, v));
+    const float grey = t > 0.0 ? shade(frame, Hit{t, ids[g]}, u, v) : shade(frame, first_hit[g], first_u[g], first_v[g]);
+    value += grey * counts[g];
+  }
+  return static_cast<float>(value / kSamples);
+}
+
+// Radiance (before gain and noise) of every pixel into radiance_: one ray
+// per pixel centre, then the edge pixels resampled.
+void WorldRenderer::render_radiance(const Frame& frame) const {
+  const int width = camera_.width_px;
+  const int height = camera_.height_px;
+  for (int y = 0; y < height; ++y) {
+    // The row's parts, and the column boundaries of their rectangles: between
+    // two consecutive boundaries the set of parts to trace does not change.
+    int active = 0;
+    int boundary_count = 0;
+    int* boundaries = boundaries_.data();
+    boundaries[boundary_count++] = 0;
+    boundaries[boundary_count++] = width;
+    for (int i = 0; i < frame.visible_count; ++i) {
+      const int part = visible_[static_cast<std::size_t>(i)];
+      const ScreenRect& r = rects_[static_cast<std::size_t>(part)];
+      if (y < r.y0 || y > r.y1) continue;
+      active_[static_cast<std::size_t>(active++)] = part;
+      boundaries[boundary_count++] = r.x0;
+      boundaries[boundary_count++] = r.x1 + 1;
+    }
+    std::sort(boundaries, boundaries + boundary_count);
+    const double v = row_v_[static_cast<std::size_t>(y)];
+    std::uint16_t* ids = ids_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    float* radiance = radiance_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    // Two loops, not one: the iterations of each are independent, so the
+    // core overlaps several pixels' divisions and texture fetches instead
+    // of waiting out one pixel's long chain (ray, hit, footprint, texel).
+    double* hit_t = row_t_.data();
+    for (int b = 0; b + 1 < boundary_count; ++b) {
+      const int x_begin = boundaries[b];
+      const int x_end = std::min(boundaries[b + 1], width);
+      if (x_begin >= x_end) continue;
+      int* candidates = segment_parts_.data();
+      int count = 0;
+      for (int i = 0; i < active; ++i) {
+        const ScreenRect& r = rects_[static_cast<std::size_t>(active_[static_cast<std::size_t>(i)])];
+        if (r.x0 <= x_begin && r.x1 >= x_end - 1) candidates[count++] = active_[static_cast<std::size_t>(i)];
+      }
+      for (int x = x_begin; x < x_end; ++x) {
+        const Hit hit = trace(frame, pixel_ray(frame, column_u_[static_cast<std::size_t>(x)], v), candidates, count);
+        ids[x] = hit.id;
+        hit_t[x] = hit.t;
+      }
+    }
+    for (int x = 0; x < width; ++x) {
+      radiance[x] = shade(frame, Hit{hit_t[x], ids[x]}, column_u_[static_cast<std::size_t>(x)], v);
+    }
+  }
+  // The edge pass reads ids only, so it may overwrite radiance in place.
+  for (int y = 0; y < height; ++y) {
+    const std::uint16_t* row = ids_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    const std::uint16_t* above = y > 0 ? row - width : row;
+    const std::uint16_t* below = y + 1 < height ? row + width : row;
+    float* radiance = radiance_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    for (int x = 0; x < width; ++x) {
+      const std::uint16_t id = row[x];
+      const int left = x > 0 ? x - 1 : x;
+      const int right = x + 1 < width ? x + 1 : x;
+      if (id == above[x] && id == below[x] && id == row[left] && id == row[right]) continue;
+      int candidates[9];
+      int count = 0;
+      for (const std::uint16_t* r : {above, row, below}) {
+        for (int xx = left; xx <= right; ++xx) {
+          if (r[xx] < kFirstPartId) continue;
+          const int part = (r[xx] - kFirstPartId) / kIdsPerPart;
+          int k = 0;
+          while (k < count && candidates[k] != part) ++k;
+          if (k == count) candidates[count++] = part;
+        }
+      }
+      radiance[x] = edge_value(frame, x, y, candidates, count);
+    }
+  }
+}
+
+bool WorldRenderer::render(double t_s, const CameraPose& pose, std::uint64_t frame_seed, const MutableGreyImage& out,
+                           const CameraPose* exposure_end) const {
+  if (camera_.focal_px <= 0.0 || out.data == nullptr || out.width_px != camera_.width_px ||
+      out.height_px != camera_.height_px || out.stride_bytes < out.width_px) {
+    return false;
+  }
+  const Environment& e = world_.environment;
+  const int width = camera_.width_px;
+  const int height = camera_.height_px;
+  const std::size_t pixels = radiance_.size();
+  const int samples = e.motion_blur_samples;
+  Frame frame;
+  if (samples <= 1) {
+    setup_frame(t_s, pose, &frame);
+    render_radiance(frame);
+  } else {
+    std::fill(accumulated_.begin(), accumulated_.end(), 0.0f);
+    const float weight = 1.0f / static_cast<float>(samples);
+    for (int s = 0; s < samples; ++s) {
+      // Sample times at the middles of equal slices of the exposure.
+      const double f = (s + 0.5) / samples;
+      CameraPose p = pose;
+      if (exposure_end != nullptr) {
+        p.position_ned_m = pose.position_ned_m + (exposure_end->position_ned_m - pose.position_ned_m) * f;
+        p.roll_rad = lerp(pose.roll_rad, exposure_end->roll_rad, f);
+        p.pitch_rad = lerp(pose.pitch_rad, exposure_end->pitch_rad, f);
+        p.yaw_rad = lerp(pose.yaw_rad, exposure_end->yaw_rad, f);
+      }
+      setup_frame(t_s + f * e.exposure_s, p, &frame);
+      render_radiance(frame);
+      for (std::size_t i = 0; i < pixels; ++i) accumulated_[i] += radiance_[i] * weight;
+    }
+  }
+  const float* radiance = samples <= 1 ? radiance_.data() : accumulated_.data();
+  const float gain = static_cast<float>(light_gain_at(t_s));
+  const double sigma = e.noise_sigma;
+  SeededRandom noise(mix_seed(mix_seed(world_.seed, kNoiseStream), frame_seed));
+  for (int y = 0; y < height; ++y) {
+    const float* in = radiance + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    std::uint8_t* row = out.row(y);
+    for (int x = 0; x < width; ++x) {
+      double value = gain * in[x];
+      if (sigma > 0.0) value += sigma * noise.approx_gaussian();
+      row[x] = static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
+    }
+  }
+  return true;
+}
+
+double benchmark_world_render_ms(const World& world, int width_px, int height_px, int frames) {
+  WorldRenderer renderer;
+  std::string error;
+  if (frames < 1 || !renderer.init(world, width_px, height_px, kDefaultDiagonalFov_deg, &error)) return -1.0;
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px));
+  const MutableGreyImage image{pixels.data(), width_px, height_px, width_px};
+  constexpr double kSpeed_mps = 2.0;
+  constexpr double kFrameRate_hz = 30.0;
+  // Thread CPU time, not wall time: the machine is shared, and the
+  // campaign budget is CPU time on its cores.
+  const auto cpu_ms = [] {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
+  };
+  const double start_ms = cpu_ms();
+  for (int i = 0; i < frames; ++i) {
+    const double t_s = i / kFrameRate_hz;
+    WorldRenderer::CameraPose pose;
+    pose.position_ned_m = WorldVec{kSpeed_mps * t_s, 0.0, -1.5};
+    renderer.render(t_s, pose, static_cast<std::uint64_t>(i), image);
+  }
+  return (cpu_ms() - start_ms) / frames;
+}
+
+}  // namespace loom::host

@@ -1,0 +1,159 @@
+// Camera images of the closed-loop world: a pinhole camera
+// (host_sim/render/pinhole_camera.hpp, 92 deg diagonal by default) on the vehicle
+// body, ray-cast against the world's obstacles (host_sim/render/world_scene.hpp:
+// panels, boxes, cylinders, trees, hanging obstacles, moving or not), the
+// ground and the environment (indoor room or outdoor backdrop and sky).
+//
+// Frames: the world is NED (x north = the mission's forward direction, y
+// east, z down). The pose is the body's position and ZYX Euler attitude
+// (yaw, then pitch, then roll); the camera looks along the body x axis:
+// camera z = body x (forward), camera x = body y (right), camera y = body z
+// (down). A level camera at yaw 0 sees the horizon on the image's centre row.
+//
+// Image formation, per pixel (docs/world-renderer.md):
+// - one ray through the pixel centre, nearest hit among the objects whose
+//   projected bounding rectangle contains the pixel, the room or the
+//   ground/backdrop/sky;
+// - the hit surface's texture sampled trilinearly with the pixel's
+//   footprint on that surface (as the approach renderer does: prefiltered,
+//   no aliasing for a keypoint detector to mistake for corners);
+// - a fixed per-face shading factor, so the faces of an untextured box
+//   differ and its edges stay visible;
+// - pixels whose neighbours see another surface (silhouettes, box edges,
+//   the horizon) are resampled with 8 rays: edges are antialiased by
+//   coverage, as a real sensor integrates them;
+// - gain(t) = light_gain (1 + light_amplitude sin(2 pi t / light_period_s)),
+//   then additive Gaussian noise (seeded by World::seed and the frame seed),
+//   rounding and clamping to 0..255;
+// - motion blur: motion_blur_samples > 1 averages that many renders spread
+//   over the exposure (objects at their times, the camera between the pose
+//   and the exposure-end pose when one is given).
+//
+// Host tool: init() loads and builds every texture and sizes every buffer;
+// render() does not allocate, is deterministic (same inputs, same bytes),
+// and is not reentrant on one instance (it reuses the instance's buffers).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/image_view.hpp"
+#include "host_sim/render/pinhole_camera.hpp"
+#include "host_sim/render/texture.hpp"
+#include "host_sim/render/world_scene.hpp"
+
+namespace loom::host {
+
+// Rays per edge pixel (an n-rooks pattern: n coverage levels for an
+// axis-aligned edge).
+inline constexpr int kWorldEdgeSamples = 8;
+// Solid parts the renderer can hold (surface ids are 16-bit, 8 per part).
+inline constexpr int kMaxWorldParts = 4096;
+inline constexpr int kMaxMotionBlurSamples = 16;
+
+class WorldRenderer {
+ public:
+  struct CameraPose {
+    WorldVec position_ned_m;
+    double roll_rad = 0.0;
+    double pitch_rad = 0.0;
+    double yaw_rad = 0.0;
+  };
+
+  // Copies the world, loads each distinct texture once (textures_dir/<name>.pgm,
+  // else the seeded procedural pattern; untextured objects a flat grey) and
+  // sizes the frame buffers. False with a reason for a bad size, field of
+  // view, environment or texture file.
+  bool init(const World& world, int width_px, int height_px, double fov_diag_deg, std::string* error);
+
+  // Renders the view at time t_s from `pose` (the start of the exposure).
+  // exposure_end: the pose at t_s + exposure_s for motion blur (nullptr: the
+  // camera holds still during the exposure). False when not initialised or
+  // the image is not width_px x height_px.
+  bool render(double t_s, const CameraPose& pose, std::uint64_t frame_seed, const MutableGreyImage& out,
+              const CameraPose* exposure_end = nullptr) const;
+
+  const PinholeCamera& camera() const { return camera_; }
+  const World& world() const { return world_; }
+  // The light gain at time t (1 for steady indoor light).
+  double light_gain_at(double t_s) const;
+  // Where a world point appears from `pose`; false when it is behind the camera.
+  bool project_point(const CameraPose& pose, const WorldVec& point_ned_m, ImagePoint* out) const;
+  // Textures actually held (distinct names and flat greys), for reports and tests.
+  int texture_count() const { return static_cast<int>(textures_.size()); }
+
+ private:
+  // A surface's texture and scale.
+  struct SurfaceLook {
+    int texture = 0;            // index into textures_
+    double texels_per_m = 0.0;  // level-0 texels per metre of surface
+    double u_per_m = 0.0;       // texture coordinate per metre of surface
+    double v_per_m = 0.0;
+  };
+  struct ScreenRect {
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // inclusive pixel range
+  };
+  // How an axis-aligned plane (a room surface, the backdrop, a box face) is
+  // textured: texture coordinates u = u0 + cu p[u_axis], v = v0 + cv p[v_axis]
+  // of the hit point p; the per-frame footprint factors (prepare_plane).
+  struct PlaneMap {
+    int texture = 0;
+    double texels_per_m = 0.0;
+    int axis = 0;  // of the normal: 0 x, 1 y, 2 z
+    double plane_m = 0.0;
+    int u_axis = 0, v_axis = 1;
+    double u0 = 0.0, cu = 0.0, v0 = 0.0, cv = 0.0;
+    double shading = 1.0;
+    double s_right = 0.0, s_down = 0.0;
+    bool gap_ok = false;
+  };
+  struct Hit {
+    double t = 1e300;      // along the (non-unit) ray
+    std::uint16_t id = 0;  // surface id (world_renderer.cpp)
+  };
+  struct Frame;  // per-sample state (world_renderer.cpp)
+
+  int texture_index(const std::string& key, const std::string& name, bool flat, int flat_grey, std::string* error);
+  void setup_frame(double t_s, const CameraPose& pose, Frame* frame) const;
+  WorldVec pixel_ray(const Frame& frame, double u, double v) const;
+  Hit trace(const Frame& frame, const WorldVec& d, const int* candidates, int candidate_count) const;
+  // The pixel ray is forward + u right + v down (u, v: camera units).
+  float shade(const Frame& frame, const Hit& hit, double u, double v) const;
+  float shade_plane(const Frame& frame, const PlaneMap& map, double t, double u, double v) const;
+  static void prepare_plane(const Frame& frame, double plane_m, PlaneMap* map);
+  double surface_t(const Frame& frame, std::uint16_t id, const WorldVec& d) const;
+  float edge_value(const Frame& frame, int x, int y, const int* candidates, int candidate_count) const;
+  void render_radiance(const Frame& frame) const;
+
+  World world_;
+  PinholeCamera camera_;
+  std::vector<Texture> textures_;
+  std::vector<std::string> texture_keys_;
+  std::vector<SurfaceLook> part_looks_;  // one per solid part, in object order
+  PlaneMap environment_maps_[8];  // by surface id, 1 (floor) .. 7 (backdrop)
+  // Ray offsets (camera units, z = 1) of the pixel centres' columns and rows.
+  std::vector<double> column_u_;
+  std::vector<double> row_v_;
+
+  // Frame scratch, sized in init (render is const but reuses them).
+  mutable std::vector<ObjectPart> frame_parts_;
+  mutable std::vector<PlaneMap> face_maps_;  // 6 per part: its box faces at the frame's time
+  mutable std::vector<ScreenRect> rects_;
+  mutable std::vector<int> visible_;
+  mutable std::vector<int> active_;         // parts whose rectangle spans the row
+  mutable std::vector<int> segment_parts_;  // ... and the current run of columns
+  mutable std::vector<int> boundaries_;     // the runs' column boundaries
+  mutable std::vector<std::uint16_t> ids_;
+  mutable std::vector<double> row_t_;
+  mutable std::vector<float> radiance_;
+  mutable std::vector<float> accumulated_;
+};
+
+using WorldCameraPose = WorldRenderer::CameraPose;
+
+// Mean thread CPU milliseconds per render() of `frames` frames flown
+// straight along +x at 2 m/s from x = 0 at 1.5 m height (a benchmark, not a
+// test: timings are printed, never asserted). Negative when init fails.
+double benchmark_world_render_ms(const World& world, int width_px, int height_px, int frames);
+
+}  // namespace loom::host

@@ -1,0 +1,103 @@
+#include "host_sim/replay/csv_detection_sink.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "host_sim/replay/detection_picture.hpp"
+
+namespace loom::host {
+
+const char* detections_csv_header() {
+  return "frame,t_s,keypoints,matches,growing,kept,ratio_mkp,ratio_c,scale,ttc_s,state,obstacle,hover,"
+         "reference_frame,interval_s,area_threshold,size_threshold,zone_left_px,zone_right_px,zone_up_px,"
+         "zone_down_px,skip,command,label";
+}
+
+namespace {
+bool make_dir(const std::string& dir, std::string* error) {
+  if (::mkdir(dir.c_str(), 0755) == 0 || errno == EEXIST) return true;
+  *error = "cannot create " + dir + ": " + std::strerror(errno);
+  return false;
+}
+}  // namespace
+
+CsvDetectionSink::~CsvDetectionSink() { close(); }
+
+bool CsvDetectionSink::open(const std::string& out_dir, bool write_pictures, int frame_width_px, int frame_height_px,
+                            std::string* error) {
+  if (!make_dir(out_dir, error)) return false;
+  write_pictures_ = write_pictures;
+  if (write_pictures_) {
+    pictures_dir_ = out_dir + "/pictures";
+    canvas_.assign(std::size_t(frame_width_px) * std::size_t(frame_height_px) * 3, 0);
+    if (!make_dir(pictures_dir_, error)) return false;
+  }
+  const std::string path = out_dir + "/detections.csv";
+  csv_ = std::fopen(path.c_str(), "w");
+  if (csv_ == nullptr) {
+    *error = "cannot write " + path + ": " + std::strerror(errno);
+    return false;
+  }
+  std::fprintf(csv_, "%s\n", detections_csv_header());
+  const std::string tracks_path = out_dir + "/tracks.csv";
+  tracks_csv_ = std::fopen(tracks_path.c_str(), "w");
+  if (tracks_csv_ == nullptr) {
+    *error = "cannot write " + tracks_path + ": " + std::strerror(errno);
+    return false;
+  }
+  std::fprintf(tracks_csv_, "frame,track_id,x,y,w,h,vx,vy,state,expansion_rate_per_s,ttc_s\n");
+  return true;
+}
+
+void CsvDetectionSink::on_tracks(const hal::CameraFrame& frame, MotionFrameStatus /*status*/,
+                                 const TrackReports& tracks) {
+  if (tracks_csv_ == nullptr) return;
+  for (const TrackReport& t : tracks) {
+    const BoundingBox b = t.box();
+    const int n = std::fprintf(tracks_csv_, "%lld,%u,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%s,%.4f,%.3f\n",
+                               static_cast<long long>(frame.source_id), t.id, b.min_x, b.min_y, b.width(), b.height(),
+                               t.vx_pxps, t.vy_pxps, t.updated ? "confirmed" : "coasting", t.expansion_rate_per_s,
+                               t.time_to_contact_s);
+    if (n < 0) ++write_errors_;
+    ++track_rows_;
+  }
+}
+
+void CsvDetectionSink::close() {
+  if (csv_ != nullptr) {
+    if (std::fclose(csv_) != 0) ++write_errors_;
+    csv_ = nullptr;
+  }
+  if (tracks_csv_ != nullptr) {
+    if (std::fclose(tracks_csv_) != 0) ++write_errors_;
+    tracks_csv_ = nullptr;
+  }
+}
+
+void CsvDetectionSink::on_frame(const hal::CameraFrame& frame, const ExpansionResult& r, hal::VehicleCommand command) {
+  if (csv_ == nullptr) return;
+  const int n = std::fprintf(
+      csv_, "%lld,%.6f,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%lld,%.4f,%.4f,%.4f,%.1f,%.1f,%.1f,%.1f,%s,%s,%d\n",
+      static_cast<long long>(frame.source_id), static_cast<double>(frame.timestamp_us) * 1e-6, r.keypoints, r.matches,
+      r.growing, r.kept, r.ratio_mkp, r.ratio_c, r.scale, r.ttc_s, r.state ? 1 : 0, r.obstacle ? 1 : 0,
+      r.hover ? 1 : 0, static_cast<long long>(r.reference_frame_index), r.interval_s, r.area_threshold,
+      r.size_threshold, static_cast<double>(r.zones.left_px), static_cast<double>(r.zones.right_px),
+      static_cast<double>(r.zones.up_px), static_cast<double>(r.zones.down_px), to_string(r.skip),
+      hal::to_string(command), frame.label);
+  if (n < 0) ++write_errors_;
+  ++rows_;
+  if (!r.obstacle) return;
+  if (first_obstacle_frame_ < 0) first_obstacle_frame_ = static_cast<long long>(frame.source_id);
+  if (!write_pictures_) return;
+  char path[1200];
+  std::snprintf(path, sizeof path, "%s/detection_%06lld.ppm", pictures_dir_.c_str(),
+                static_cast<long long>(frame.source_id));
+  if (write_detection_picture(path, frame.image, r, canvas_.data(), canvas_.size()) == hal::sim::PgmError::kOk)
+    ++pictures_;
+  else
+    ++write_errors_;
+}
+
+}  // namespace loom::host

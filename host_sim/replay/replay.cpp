@@ -1,0 +1,122 @@
+#include "host_sim/replay/replay.hpp"
+#include "host_sim/scoring/quantile.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include "firmware/budget_report.hpp"
+#include "firmware/detection_app.hpp"
+#include "firmware/version.hpp"
+#include "hal/sim/host_clock.hpp"
+#include "hal/sim/recorded_camera.hpp"
+#include "hal/sim/recording_autopilot.hpp"
+#include "host_sim/replay/csv_detection_sink.hpp"
+
+namespace loom::host {
+bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::string* error) {
+  hal::sim::RecordedCamera camera;
+  hal::sim::RecordedCameraConfig camera_config;
+  camera_config.frame_rate_hz = options.frame_rate_hz;
+  const hal::sim::RecordingOpenResult opened = camera.open(options.recording_dir.c_str(), camera_config);
+  if (!opened.ok()) {
+    *error = opened.message;
+    return false;
+  }
+  fw::AppConfig config;
+  config.width_px = camera.width_px();
+  config.height_px = camera.height_px();
+  config.detector = options.detector;
+  config.camera_rate_hz = options.frame_rate_hz;
+  config.tick_budget_us = options.tick_budget_us;
+  if (camera.has_timestamps() && camera.frame_count() > 1) {
+    const double span_s =
+        static_cast<double>(camera.frame_timestamp_us(camera.frame_count() - 1) - camera.frame_timestamp_us(0)) * 1e-6;
+    if (span_s > 0) config.camera_rate_hz = static_cast<double>(camera.frame_count() - 1) / span_s;
+  }
+
+  CsvDetectionSink sink;
+  if (!sink.open(options.out_dir, options.write_pictures, camera.width_px(), camera.height_px(), error)) return false;
+  hal::sim::RecordingAutopilot autopilot;
+  hal::VehicleState state;
+  state.valid = true;
+  autopilot.set_state(state);
+  hal::SteppedClock schedule_clock;
+  hal::sim::HostMonotonicClock task_timer;
+  fw::DetectionApp app(schedule_clock, task_timer);
+  if (!app.init(config, &camera, &autopilot, &sink)) {
+    *error = std::string("start-up failed: ") + app.error();
+    return false;
+  }
+  if (options.report != nullptr) {
+    std::fprintf(options.report, "start-up: %s, %zu bytes of pools for %dx%d\n", fw::version_string(),
+                 fw::DetectionApp::startup_bytes(config),
+                 config.width_px, config.height_px);
+    app.print_memory_map(options.report);
+  }
+  const auto period_us = static_cast<std::int64_t>(1e6 / config.camera_rate_hz + 0.5);
+  // Per-frame task times (host timer) for the median / p90 report.
+  const fw::Scheduler& scheduler = app.scheduler();
+  const int detect_task = scheduler.find_task("detect");
+  const int motion_task = scheduler.find_task("motion");
+  const int track_task = scheduler.find_task("track");
+  std::vector<double> detect_ms, motion_track_ms;
+  const auto frame_limit = static_cast<std::uint32_t>(options.max_frames > 0 ? options.max_frames : 0);
+  while (!app.end_of_stream() && (frame_limit == 0 || app.counters().frames_captured < frame_limit)) {
+    const std::uint32_t runs_before = detect_task >= 0 ? scheduler.task_stats(std::size_t(detect_task)).runs : 0;
+    const std::uint32_t frames_before = app.counters().motion_frames;
+    app.tick();
+    schedule_clock.advance_us(period_us);
+    if (detect_task >= 0 && scheduler.task_stats(std::size_t(detect_task)).runs != runs_before)
+      detect_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(detect_task)).last_time_us));
+    if (motion_task >= 0 && track_task >= 0 && app.counters().motion_frames != frames_before)
+      motion_track_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(motion_task)).last_time_us +
+                                              scheduler.task_stats(std::size_t(track_task)).last_time_us));
+  }
+  summary->detect_median_ms = quantile_of(detect_ms, 0.5);
+  summary->detect_p90_ms = quantile_of(detect_ms, 0.9);
+  summary->motion_track_ms = motion_track_ms;
+  summary->motion_track_median_ms = quantile_of(motion_track_ms, 0.5);
+  summary->motion_track_p90_ms = quantile_of(motion_track_ms, 0.9);
+  summary->track_rows = sink.track_rows();
+  sink.close();
+  autopilot.write_csv((options.out_dir + "/commands.csv").c_str());
+
+  const fw::AppCounters& c = app.counters();
+  summary->frames = static_cast<int>(c.frames_captured);
+  summary->evaluated = static_cast<int>(c.frames_evaluated);
+  summary->obstacle_frames = static_cast<int>(c.obstacle_frames);
+  summary->hover_frames = static_cast<int>(c.hover_frames);
+  summary->first_obstacle_frame = sink.first_obstacle_frame();
+  summary->camera_errors = static_cast<int>(c.camera_errors);
+  summary->pictures = sink.pictures();
+  summary->startup_bytes = fw::DetectionApp::startup_bytes(config);
+  const int detect = app.scheduler().find_task("detect");
+  summary->detect_overruns = detect >= 0 ? app.scheduler().task_stats(std::size_t(detect)).overruns : 0;
+  summary->motion_frames = static_cast<int>(c.motion_frames);
+  summary->motion_failures = static_cast<int>(c.motion_failures);
+  summary->coasting_held_back = static_cast<int>(c.coasting_held_back);
+  summary->pyramid_reallocations = app.motion_detector().pyramid_reallocations();
+  summary->refused_track_births = app.tracker().counters().refused_births;
+
+  if (options.report != nullptr) {
+    fw::print_budget_report(app.scheduler(), options.report);
+    std::fprintf(options.report,
+                 "replay: frames=%d evaluated=%d obstacle_frames=%d hover_frames=%d camera_errors=%d "
+                 "dropped_busy=%u stale_hovers=%u pictures=%d first_obstacle_frame=%lld\n",
+                 summary->frames, summary->evaluated, summary->obstacle_frames, summary->hover_frames,
+                 summary->camera_errors, c.frames_dropped_busy, c.stale_hovers, summary->pictures,
+                 summary->first_obstacle_frame);
+    std::fprintf(options.report,
+                 "timing per frame (host): detect median %.2f ms p90 %.2f ms; motion+track median %.2f ms p90 %.2f ms "
+                 "(%u motion frames, %u without a background model); tracks.csv rows=%d\n",
+                 summary->detect_median_ms, summary->detect_p90_ms, summary->motion_track_median_ms,
+                 summary->motion_track_p90_ms, c.motion_frames, c.motion_failures, summary->track_rows);
+  }
+  if (sink.write_errors() > 0) {
+    *error = "some output could not be written";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace loom::host

@@ -1,0 +1,51 @@
+// `loom_sim replay`: the firmware app, unmodified, on a recording folder
+// through the simulation port (recorded camera, recording autopilot, a
+// stepped schedule clock and the host's monotonic clock for task times).
+#pragma once
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "algo/expansion/expansion_detector_config.hpp"
+
+namespace loom::host {
+
+struct ReplayOptions {
+  std::string recording_dir;
+  std::string out_dir;
+  double frame_rate_hz = 30.0;  // for recordings without timestamps.txt
+  bool write_pictures = true;
+  int max_frames = 0;           // 0: every frame; N: stop after the first N frames
+  // Host replays let every task run each tick (see AppConfig::tick_budget_us);
+  // 0 replays the flight rule of one camera period per tick.
+  std::int64_t tick_budget_us = 10'000'000;
+  ExpansionDetectorConfig detector{};
+  std::FILE* report = stdout;   // memory map, budget report, summary; nullptr for none
+};
+
+struct ReplaySummary {
+  int frames = 0;
+  int evaluated = 0;
+  int obstacle_frames = 0;
+  int hover_frames = 0;
+  long long first_obstacle_frame = -1;  // the N of frame_N, -1 when none
+  int camera_errors = 0;
+  int pictures = 0;
+  std::size_t startup_bytes = 0;
+  int track_rows = 0;                 // rows written to OUT/tracks.csv
+  double detect_median_ms = 0, detect_p90_ms = 0;              // the frontal detector's task, host timer
+  double motion_track_median_ms = 0, motion_track_p90_ms = 0;  // motion detection + tracking tasks
+  unsigned detect_overruns = 0;
+  // The moving-obstacle tasks (firmware AppCounters, algo/tracking counters).
+  int motion_frames = 0;
+  int motion_failures = 0;            // frames without a background model
+  int coasting_held_back = 0;         // coasting tracks not reported (algo/tracking/track_reporting.hpp)
+  unsigned pyramid_reallocations = 0; // LK pyramids that outgrew the motion arena
+  unsigned refused_track_births = 0;  // the track table was full
+  std::vector<double> motion_track_ms;  // per frame, motion + track task times (host timer)
+};
+
+// False with a reason when the recording or the output cannot be used.
+bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::string* error);
+
+}  // namespace loom::host
