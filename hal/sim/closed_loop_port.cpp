@@ -16,6 +16,7 @@ hal::CameraStatus SimCamera::next_frame(const MutableGreyImage& destination, hal
   out->timestamp_us = t_us;
   out->sequence = sequence_;
   out->source_id = static_cast<std::int64_t>(sequence_) + 1;
+  out->capture_index = static_cast<std::int64_t>(sequence_);  // renders every frame it is asked for: none lost
   out->label = -1;
   ++sequence_;
   error_ = "";

@@ -237,12 +237,20 @@ RecordingOpenResult RecordedCamera::open(const char* directory, const RecordedCa
   }
 
   // 5. timestamps.txt: one finite time in seconds per frame, strictly
-  // increasing at microsecond resolution; otherwise i / frame_rate_hz.
+  // increasing at microsecond resolution; otherwise (N - N_first) /
+  // frame_rate_hz: N is the capture index, so a jump in N (frames dropped
+  // when the recording was made) is a gap in time, and the first frame is at 0.
   const std::string times_path = prefix + "timestamps.txt";
   switch (read_frame_list(times_path, frames_.size(), "times", &tokens, &problem)) {
     case FrameList::kAbsent:
-      for (std::size_t i = 0; i < frames_.size(); ++i)
-        frames_[i].timestamp_us = std::llround(static_cast<double>(i) * 1e6 / config.frame_rate_hz);
+      for (std::size_t i = 0; i < frames_.size(); ++i) {
+        const double t_us = static_cast<double>(frames_[i].id - frames_[0].id) * 1e6 / config.frame_rate_hz;
+        if (t_us > kMaxAbsTimestamp_s * 1e6)
+          return fail(RecordingError::kBadTimestamps,
+                      folder + ": frame numbers " + std::to_string(frames_[0].id) + " to " +
+                          std::to_string(frames_[i].id) + " span more than 1e9 s at this frame rate");
+        frames_[i].timestamp_us = std::llround(t_us);
+      }
       break;
     case FrameList::kBad: return fail(RecordingError::kBadTimestamps, problem);
     case FrameList::kRead:
@@ -314,6 +322,7 @@ hal::CameraStatus RecordedCamera::next_frame(const MutableGreyImage& destination
   out->timestamp_us = frame.timestamp_us;
   out->sequence = delivered_++;
   out->source_id = frame.id;
+  out->capture_index = frame.id;
   out->label = frame.label;
   return hal::CameraStatus::kOk;
 }

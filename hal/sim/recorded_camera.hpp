@@ -17,9 +17,11 @@
 namespace loom::sim {
 
 struct RecordedCameraConfig {
-  // Used only when the folder has no timestamps.txt: frame i (its position in
-  // numeric order, not its N) is at i / frame_rate_hz. The data sets do not
-  // publish a rate, so it is a parameter; it must be finite and > 0.
+  // Used only when the folder has no timestamps.txt: frame_N is at
+  // (N - N_first) / frame_rate_hz, N_first the smallest N. N is the capture
+  // index (CameraFrame::capture_index), so numbers that skip are frames lost
+  // in the recording: a gap in time. The data sets do not publish a rate, so
+  // it is a parameter; it must be finite and > 0.
   double frame_rate_hz = 30.0;
 };
 
@@ -35,7 +37,8 @@ enum class RecordingError : std::uint8_t {
   kFrameTooLarge,   // larger than cap::kMaxImageWidth_px x kMaxImageHeight_px
   kMixedSizes,      // a frame whose size differs from the first frame's
   kBadLabels,       // labels.txt unreadable, a token other than 0/1, or a count mismatch
-  kBadTimestamps,   // timestamps.txt unreadable, not numbers, not finite, not increasing, count mismatch
+  kBadTimestamps,   // timestamps.txt unreadable, not numbers, not finite, not increasing, count mismatch;
+                    // without it, frame numbers spanning more than 1e9 s at frame_rate_hz
 };
 
 const char* to_string(RecordingError error);

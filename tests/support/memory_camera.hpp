@@ -30,6 +30,7 @@ class MemoryCamera final : public hal::Camera {
     out->timestamp_us = delivered_ * period_us_;
     out->sequence = static_cast<std::uint32_t>(delivered_);
     out->source_id = delivered_ + 1;
+    out->capture_index = delivered_;
     out->label = -1;
     ++delivered_;
     return hal::CameraStatus::kOk;

@@ -114,15 +114,50 @@ TEST_CASE("recorded camera: frames replay in numeric order of N, gaps allowed, t
   CHECK(camera.dropped_frames() == 0);
 }
 
-TEST_CASE("recorded camera: without timestamps.txt frame i is at i / frame_rate_hz, whatever its N") {
+TEST_CASE("recorded camera: without timestamps.txt frame_N is at (N - N_first) / frame_rate_hz: a gap in N is a gap in time") {
   TempFolder folder;
   REQUIRE(folder.ok());
-  for (const char* name : {"frame_3.pgm", "frame_5.pgm", "frame_40.pgm"}) write_frame(folder, name, 4, 4, 1);
+  for (const char* name : {"frame_3.pgm", "frame_5.pgm", "frame_40.pgm", "frame_41.pgm"}) write_frame(folder, name, 4, 4, 1);
   RecordedCamera camera;
   REQUIRE(camera.open(folder.path().c_str(), at_hz(25.0)).ok());
   const std::vector<CameraFrame> frames = replay(&camera);
+  REQUIRE(frames.size() == 4);
+  const std::int64_t n[] = {3, 5, 40, 41};
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    CHECK(frames[i].timestamp_us == std::llround(static_cast<double>(n[i] - 3) * 1e6 / 25.0));
+    // N is the capture index: the firmware counts the frames missing between them.
+    CHECK(frames[i].capture_index == n[i]);
+    CHECK(frames[i].source_id == n[i]);
+    CHECK(frames[i].sequence == i);
+  }
+  CHECK(frames[2].timestamp_us - frames[1].timestamp_us == 35 * 40000);  // 34 frames lost, 35 periods
+  CHECK(frames[3].timestamp_us - frames[2].timestamp_us == 40000);
+  CHECK(camera.dropped_frames() == 0);  // read errors only; lost captures are the firmware's count
+}
+
+TEST_CASE("recorded camera: with timestamps.txt the times are the file's, and N is still the capture index") {
+  TempFolder folder;
+  REQUIRE(folder.ok());
+  for (const char* name : {"frame_1.pgm", "frame_2.pgm", "frame_12.pgm"}) write_frame(folder, name, 4, 4, 1);
+  REQUIRE(folder.write("timestamps.txt", "0.5\n0.6\n0.65\n"));
+  RecordedCamera camera;
+  REQUIRE(camera.open(folder.path().c_str(), at_hz(10.0)).ok());
+  const std::vector<CameraFrame> frames = replay(&camera);
   REQUIRE(frames.size() == 3);
-  for (std::size_t i = 0; i < frames.size(); ++i) CHECK(frames[i].timestamp_us == std::llround(i * 1e6 / 25.0));
+  CHECK(frames[0].timestamp_us == 500000);
+  CHECK(frames[1].timestamp_us == 600000);
+  CHECK(frames[2].timestamp_us == 650000);
+  CHECK(frames[2].capture_index == 12);
+}
+
+TEST_CASE("recorded camera: frame numbers that would span more than 1e9 s are refused") {
+  TempFolder folder;
+  REQUIRE(folder.ok());
+  write_frame(folder, "frame_0.pgm", 4, 4, 1);
+  write_frame(folder, "frame_999999999999999999.pgm", 4, 4, 1);
+  RecordedCamera camera;
+  const auto result = camera.open(folder.path().c_str(), at_hz(30.0));
+  CHECK(result.error == RecordingError::kBadTimestamps);
 }
 
 TEST_CASE("recorded camera: leading zeros are part of the name, not of N") {
