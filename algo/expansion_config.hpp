@@ -50,6 +50,15 @@ struct ExpansionConfig {
   // newest one at least interval_s older (bounded by the feature history).
   int interval_frames = 1;
   double interval_s = 0.0;
+  // The camera's nominal frame rate. Every count of frames in this file
+  // (interval_frames, max_interval_frames, confirm_window_frames,
+  // release_frames) is a count of nominal frame periods: the detector
+  // turns it into a time with this rate and measures it on the frames'
+  // timestamps, so a frame lost before detection leaves a gap in time, not
+  // a shorter interval (docs/size-expansion-detector.md, "Frame counts are
+  // times"). At a uniform rate with nothing lost that is exactly the count
+  // of frames. The firmware sets it from AppConfig::camera_rate_hz.
+  double nominal_frame_rate_hz = 30.0;
   // Departure (interval ladder): the current frame is compared with the
   // frames interval_frames, 2x, 4x ... up to max_interval_frames before it
   // (each described once, kept in the ring), and the pair whose best set

@@ -83,6 +83,7 @@ bool ExpansionDetector::init(const ExpansionConfig& config, int width_px, int he
   config_.release_frames = std::max(0, config.release_frames);
   config_.confirm_window_frames = std::clamp(config.confirm_window_frames, 1, cap::kDetectionHistoryFrames);
   config_.confirm_min_frames = std::clamp(config.confirm_min_frames, 1, config_.confirm_window_frames);
+  if (!std::isfinite(config_.nominal_frame_rate_hz) || config_.nominal_frame_rate_hz <= 0.0) return false;
   if (width_px <= 0 || height_px <= 0 || width_px > cap::kMaxImageWidth_px || height_px > cap::kMaxImageHeight_px)
     return false;
   width_px_ = width_px;
@@ -126,7 +127,8 @@ bool ExpansionDetector::init(const ExpansionConfig& config, int width_px, int he
 void ExpansionDetector::reset() {
   ring_head_ = ring_count_ = 0;
   recent_head_ = recent_count_ = 0;
-  frames_since_obstacle_ = kNeverFrames;
+  have_confirmed_ = false;
+  last_confirmed_t_s_ = 0.0;
   held_box_ = BoundingBox{};
   held_zones_ = FreeZones{};
   result_ = ExpansionResult{};
@@ -134,6 +136,16 @@ void ExpansionDetector::reset() {
 }
 
 int ExpansionDetector::history_slots() const { return cap::kFeatureHistoryFrames; }
+
+double ExpansionDetector::frame_period_s() const { return 1.0 / config_.nominal_frame_rate_hz; }
+
+int ExpansionDetector::age_at_least(double t_s, double min_interval_s) const {
+  for (int age = 1; age <= ring_count_; ++age) {
+    const int idx = ((ring_head_ - age) % history_slots() + history_slots()) % history_slots();
+    if (t_s - ring_[idx].t_s >= min_interval_s) return age;
+  }
+  return 0;
+}
 
 FeatureFrame* ExpansionDetector::slot_at_age(int age) {
   // ring_ holds ring_count_ frames before the current one; age 1 = previous.
@@ -153,12 +165,19 @@ FeatureFrame* ExpansionDetector::select_reference(double t_s) {
   return slot_at_age(config_.interval_frames);
 }
 
-bool ExpansionDetector::update_hysteresis(bool state) {
+// The window is confirm_window_frames nominal periods of time ending at this
+// frame (half a period of slack for timestamp jitter): at a uniform rate the
+// last confirm_window_frames frames. A frame lost before detection is no
+// state at all, neither for nor against: after a gap the window holds only
+// the frames since, so confirmation waits for confirm_min_frames real states.
+bool ExpansionDetector::update_hysteresis(bool state, double t_s) {
   recent_states_[recent_head_] = state;
-  recent_head_ = (recent_head_ + 1) % config_.confirm_window_frames;
-  recent_count_ = std::min(recent_count_ + 1, config_.confirm_window_frames);
+  recent_t_s_[recent_head_] = t_s;
+  recent_head_ = (recent_head_ + 1) % cap::kDetectionHistoryFrames;
+  recent_count_ = std::min(recent_count_ + 1, cap::kDetectionHistoryFrames);
+  const double window_s = (config_.confirm_window_frames - 0.5) * frame_period_s();
   int on = 0;
-  for (int i = 0; i < recent_count_; ++i) on += recent_states_[i] ? 1 : 0;
+  for (int i = 0; i < recent_count_; ++i) on += recent_states_[i] && t_s - recent_t_s_[i] < window_s ? 1 : 0;
   return state && on >= config_.confirm_min_frames;
 }
 
@@ -258,10 +277,20 @@ const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, do
       ++evaluated;
     }
   } else {
-    // The interval ladder: interval_frames, 2x, 4x ... while the ring reaches.
-    // Matches only get fewer with age: once a rung has too few growing
-    // matches for one set, the older rungs are not tried.
-    for (int age = config_.interval_frames; age <= config_.max_interval_frames && age <= ring_count_; age *= 2) {
+    // The interval ladder: interval_frames, 2x, 4x ... nominal frame periods,
+    // in time. Rung k compares with the newest described frame at least
+    // k - 1/2 periods older (half a period of slack for jitter): at a uniform
+    // rate exactly the frame k back; after frames were lost, the pair spans
+    // the gap and is measured over its real interval (the thresholds follow
+    // dt). Rungs that land on the same frame are measured once. Matches only
+    // get fewer with age: once a rung has too few growing matches for one
+    // set, the older rungs are not tried.
+    int previous_age = 0;
+    for (int k = config_.interval_frames; k <= config_.max_interval_frames; k *= 2) {
+      const int age = age_at_least(t_s, (k - 0.5) * frame_period_s());
+      if (age == 0) break;  // no described frame that old yet
+      if (age == previous_age) continue;
+      previous_age = age;
       ExpansionResult* rung = evaluated == 0 ? &result_ : &trial_;
       measure_pair(*slot_at_age(age), *current, t_s, frame_index, rung);
       const bool exhausted = rung->growing < std::max(3, config_.min_kept_points);
@@ -280,17 +309,20 @@ const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, do
     result_.state = false;
   }
 
-  // Hysteresis to raise the flag, a hold of release_frames to drop it.
-  const bool confirmed = update_hysteresis(result_.skip == ExpansionSkip::kNone && result_.state);
+  // Hysteresis to raise the flag, a hold of release_frames nominal periods
+  // (in time, half a period of slack) to drop it: at a uniform rate the
+  // release_frames frames after the last confirmed one.
+  const bool confirmed = update_hysteresis(result_.skip == ExpansionSkip::kNone && result_.state, t_s);
   result_.held = false;
   if (confirmed) {
-    frames_since_obstacle_ = 0;
+    have_confirmed_ = true;
+    last_confirmed_t_s_ = t_s;
     held_box_ = result_.obstacle_box;
     held_zones_ = result_.zones;
     result_.obstacle = true;
   } else {
-    if (frames_since_obstacle_ < kNeverFrames) ++frames_since_obstacle_;
-    result_.obstacle = frames_since_obstacle_ <= config_.release_frames;
+    result_.obstacle =
+        have_confirmed_ && t_s - last_confirmed_t_s_ < (config_.release_frames + 0.5) * frame_period_s();
     if (result_.obstacle) {
       result_.held = true;
       result_.obstacle_box = held_box_;

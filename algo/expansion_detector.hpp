@@ -13,6 +13,8 @@
 //    looming against the rest of the view; minimum kept points and hull;
 //  - hysteresis over frames before the obstacle flag rises, and a hold of
 //    release_frames before it falls;
+//  - every count of frames in the configuration is a time (that many
+//    nominal frame periods) measured on the frames' timestamps;
 //  - a ROI wider than max_describe_width_px is box-reduced before it is
 //    described (image_downscale.hpp), keypoints mapped back to ROI pixels.
 // Memory: everything is carved from the caller's arena at init().
@@ -51,6 +53,11 @@ class ExpansionDetector {
 
  private:
   int history_slots() const;
+  // 1 / nominal_frame_rate_hz: what one of the configuration's frames is in time.
+  double frame_period_s() const;
+  // The age (1 = previous) of the newest described frame at least
+  // min_interval_s older than t_s; 0 when the ring holds none.
+  int age_at_least(double t_s, double min_interval_s) const;
   FeatureFrame* select_reference(double t_s);
   FeatureFrame* slot_at_age(int age);
   // Matches `reference` against `current` and measures the pair into *out.
@@ -58,7 +65,7 @@ class ExpansionDetector {
                     std::int64_t frame_index, ExpansionResult* out);
   // Keeps the better of result_ and trial_ in result_.
   void keep_better_trial();
-  bool update_hysteresis(bool state);
+  bool update_hysteresis(bool state, double t_s);
   // Describes the ROI, reduced first when it is wider than max_describe_width_px.
   void describe_roi(const GreyImageView& roi_view, FeatureFrame* out);
 
@@ -86,10 +93,12 @@ class ExpansionDetector {
   // The last confirmed obstacle, reported while the flag is held.
   BoundingBox held_box_{};
   FreeZones held_zones_{};
-  static constexpr int kNeverFrames = 1 << 20;  // "no obstacle yet"
-  int frames_since_obstacle_ = kNeverFrames;
+  bool have_confirmed_ = false;     // "no obstacle yet" while false
+  double last_confirmed_t_s_ = 0.0;
 
+  // The last states and their frames' times (the hysteresis window is a time).
   bool recent_states_[cap::kDetectionHistoryFrames] = {};
+  double recent_t_s_[cap::kDetectionHistoryFrames] = {};
   int recent_head_ = 0, recent_count_ = 0;
 
   std::uint32_t bad_frames_ = 0;

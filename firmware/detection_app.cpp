@@ -29,6 +29,9 @@ double DetectionApp::now_s() const { return static_cast<double>(schedule_clock_.
 bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autopilot* autopilot, DetectionSink* sink,
                         ForeignCallObserver* observer) {
   config_ = config;
+  // The detector's frame counts (ladder rungs, hysteresis window, hold) are
+  // periods of the camera's nominal rate, measured on the frames' times.
+  config_.detector.nominal_frame_rate_hz = config_.camera_rate_hz;
   observer_ = observer;
   camera_ = camera;
   autopilot_ = autopilot;

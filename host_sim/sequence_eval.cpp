@@ -23,10 +23,13 @@ bool run_detector_on_recording(const std::string& dir, const ExpansionConfig& co
     return false;
   }
   const int w = camera.width_px(), h = camera.height_px();
-  std::vector<std::byte> arena_memory(ExpansionDetector::arena_bytes_needed(config, w, h));
+  // The detector's frame counts are periods of the replay's rate (as the firmware sets them).
+  ExpansionConfig rated = config;
+  rated.nominal_frame_rate_hz = frame_rate_hz;
+  std::vector<std::byte> arena_memory(ExpansionDetector::arena_bytes_needed(rated, w, h));
   ByteArena arena(arena_memory.data(), arena_memory.size());
   auto detector = std::make_unique<ExpansionDetector>();  // large: keep it off the stack
-  if (!detector->init(config, w, h, &arena)) {
+  if (!detector->init(rated, w, h, &arena)) {
     *error = "detector refused the configuration for " + dir;
     return false;
   }
