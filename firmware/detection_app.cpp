@@ -127,6 +127,19 @@ void DetectionApp::capture_task(void* self) {
   hal::CameraFrame frame;
   const hal::CameraStatus status = app.camera_->next_frame(slot, &frame);
   if (status == hal::CameraStatus::kOk) {
+    // Frames lost before this one: the jump of the sensor's capture index.
+    frame.frames_dropped_before = 0;
+    if (frame.capture_index >= 0 && app.last_capture_index_ >= 0) {
+      if (frame.capture_index > app.last_capture_index_ + 1) {
+        const std::int64_t lost = frame.capture_index - app.last_capture_index_ - 1;
+        frame.frames_dropped_before = lost > 0xFFFFFFFFll ? 0xFFFFFFFFu : static_cast<std::uint32_t>(lost);
+        app.counters_.frames_lost += frame.frames_dropped_before;
+        ++app.counters_.capture_gaps;
+      } else if (frame.capture_index <= app.last_capture_index_) {
+        ++app.counters_.capture_index_resets;
+      }
+    }
+    app.last_capture_index_ = frame.capture_index;
     app.pending_slot_ = slot;
     app.pending_frame_ = frame;
     app.have_pending_ = true;

@@ -31,6 +31,14 @@ struct AppCounters {
   std::uint32_t frames_evaluated = 0;  // the detector compared two frames
   std::uint32_t camera_errors = 0;     // kError from the camera (frame lost, stream goes on)
   std::uint32_t frames_dropped_busy = 0;  // no free slot: the newest frame is dropped
+  // From the camera's capture index (CameraFrame::capture_index), whatever
+  // the port: frames the sensor captured that never reached capture (lost in
+  // the driver, the link or the recording; a camera kError in between is
+  // counted here too). A gap is counted, never acted on: the detector works
+  // on the frames' times.
+  std::uint32_t frames_lost = 0;
+  std::uint32_t capture_gaps = 0;           // jumps of the index by more than one
+  std::uint32_t capture_index_resets = 0;   // the index went back or stood still (driver restart): not a loss
   std::uint32_t stale_hovers = 0;      // hover because perception stalled
   std::uint32_t obstacle_frames = 0;
   std::uint32_t hover_frames = 0;
@@ -131,6 +139,7 @@ class DetectionApp {
   bool have_pending_ = false;
   bool have_done_ = false;
   double last_detection_s_ = -1;
+  std::int64_t last_capture_index_ = -1;  // of the last delivered frame; -1: none or unknown
 
   hal::VehicleCommand last_command_ = hal::VehicleCommand::kContinueMission;
   double last_command_s_ = -1e9;

@@ -37,9 +37,13 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
   config.camera_rate_hz = options.frame_rate_hz;
   config.tick_budget_us = options.tick_budget_us;
   if (camera.has_timestamps() && camera.frame_count() > 1) {
-    const double span_s =
-        static_cast<double>(camera.frame_timestamp_us(camera.frame_count() - 1) - camera.frame_timestamp_us(0)) * 1e-6;
-    if (span_s > 0) config.camera_rate_hz = static_cast<double>(camera.frame_count() - 1) / span_s;
+    // The nominal rate is that of the median step: frames lost in the
+    // recording (long steps) do not slow it down as a mean over the span would.
+    std::vector<double> steps_s;
+    for (std::size_t i = 1; i < camera.frame_count(); ++i)
+      steps_s.push_back(static_cast<double>(camera.frame_timestamp_us(i) - camera.frame_timestamp_us(i - 1)) * 1e-6);
+    const double step_s = median_of(&steps_s, 0.5);
+    if (step_s > 0) config.camera_rate_hz = 1.0 / step_s;
   }
 
   CsvDetectionSink sink;
@@ -93,6 +97,8 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
   summary->hover_frames = static_cast<int>(c.hover_frames);
   summary->first_obstacle_frame = sink.first_obstacle_frame();
   summary->camera_errors = static_cast<int>(c.camera_errors);
+  summary->dropped_frames = static_cast<int>(c.frames_lost);
+  summary->capture_gaps = static_cast<int>(c.capture_gaps);
   summary->pictures = sink.pictures();
   summary->startup_bytes = fw::DetectionApp::startup_bytes(config);
   const int detect = app.scheduler().find_task("detect");
@@ -102,10 +108,11 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
     fw::print_budget_report(app.scheduler(), options.report);
     std::fprintf(options.report,
                  "replay: frames=%d evaluated=%d obstacle_frames=%d hover_frames=%d camera_errors=%d "
-                 "dropped_busy=%u stale_hovers=%u pictures=%d first_obstacle_frame=%lld\n",
+                 "dropped_busy=%u stale_hovers=%u pictures=%d first_obstacle_frame=%lld dropped_frames=%d "
+                 "capture_gaps=%d\n",
                  summary->frames, summary->evaluated, summary->obstacle_frames, summary->hover_frames,
                  summary->camera_errors, c.frames_dropped_busy, c.stale_hovers, summary->pictures,
-                 summary->first_obstacle_frame);
+                 summary->first_obstacle_frame, summary->dropped_frames, summary->capture_gaps);
     std::fprintf(options.report,
                  "timing per frame (host): detect median %.2f ms p90 %.2f ms; motion+track median %.2f ms p90 %.2f ms "
                  "(%u motion frames, %u without a background model); tracks.csv rows=%d\n",

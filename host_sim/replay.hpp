@@ -12,7 +12,9 @@ namespace loom::sim {
 struct ReplayOptions {
   std::string recording_dir;
   std::string out_dir;
-  double frame_rate_hz = 30.0;  // for recordings without timestamps.txt
+  // For recordings without timestamps.txt: frame_N at (N - N_first) / rate.
+  // With timestamps.txt the nominal rate is that of the median step.
+  double frame_rate_hz = 30.0;
   bool write_pictures = true;
   // Host replays let every task run each tick (see AppConfig::tick_budget_us);
   // 0 replays the flight rule of one camera period per tick.
@@ -28,6 +30,10 @@ struct ReplaySummary {
   int hover_frames = 0;
   long long first_obstacle_frame = -1;  // the N of frame_N, -1 when none
   int camera_errors = 0;
+  // Frames missing from the capture index (N of frame_N) between delivered
+  // frames, and in how many gaps (AppCounters::frames_lost, capture_gaps).
+  int dropped_frames = 0;
+  int capture_gaps = 0;
   int pictures = 0;
   std::size_t startup_bytes = 0;
   int track_rows = 0;                 // rows written to OUT/tracks.csv

@@ -104,6 +104,98 @@ TEST_CASE("a damaged frame in a recording is reported and counted, and the repla
   }
 }
 
+namespace {
+
+// The columns of a detections.csv row by header name.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
+  return out;
+}
+
+CsvTable read_csv(const std::string& path) {
+  CsvTable t;
+  const auto lines = read_lines(path);
+  if (lines.empty()) return t;
+  t.header = split_commas(lines[0]);
+  for (std::size_t i = 1; i < lines.size(); ++i) t.rows.push_back(split_commas(lines[i]));
+  return t;
+}
+
+}  // namespace
+
+// Seed 000, section 3 (TTC = dt / (s - 1)) and docs/data-formats.md,
+// "Dropped frames": frames removed from a recording without timestamps.txt
+// leave a gap in N, hence in time; the pair across the gap is measured over
+// its real interval, so its time to contact is the true one, and the gap is
+// counted in the summary and in the row after it.
+TEST_CASE("replay: frames removed from an approach are counted, and the pair across the gap is measured over its real interval") {
+  loom::test::TempFolder temp;
+  const loom::sim::ApproachSpec spec = small_approach();  // 3.0 -> 0.5 m at 2 m/s, 30 Hz
+  std::string error;
+  REQUIRE_MESSAGE(loom::sim::render_approach_recording(spec, temp.file("rec").c_str(), &error), error);
+  REQUIRE(std::remove(temp.file("rec/timestamps.txt").c_str()) == 0);  // times from N
+  const int first_lost = 15, last_lost = 24;  // 10 frames lost; frame 25 follows frame 14
+  for (int n = first_lost; n <= last_lost; ++n)
+    REQUIRE(std::remove(temp.file("rec/frame_" + std::to_string(n) + ".pgm").c_str()) == 0);
+  const int lost = last_lost - first_lost + 1;
+  // labels.txt has one entry per frame: rewrite it for the frames that remain.
+  {
+    std::ofstream labels(temp.file("rec/labels.txt"), std::ios::trunc);
+    for (int n = 1; n <= loom::sim::frame_count(spec); ++n)
+      if (n < first_lost || n > last_lost) labels << loom::sim::truth_at(spec, n - 1).label << "\n";
+  }
+  loom::sim::ReplayOptions options;
+  options.recording_dir = temp.file("rec");
+  options.out_dir = temp.file("out");
+  options.frame_rate_hz = spec.fps;
+  options.write_pictures = false;
+  options.report = nullptr;
+  loom::sim::ReplaySummary summary;
+  REQUIRE_MESSAGE(loom::sim::run_replay(options, &summary, &error), error);
+  CHECK(summary.frames == loom::sim::frame_count(spec) - lost);
+  CHECK(summary.dropped_frames == lost);
+  CHECK(summary.capture_gaps == 1);
+
+  const CsvTable csv = read_csv(temp.file("out/detections.csv"));
+  const int c_frame = csv.column("frame"), c_t = csv.column("t_s"), c_ref = csv.column("reference_frame"),
+            c_dt = csv.column("interval_s"), c_ttc = csv.column("ttc_s"), c_skip = csv.column("skip"),
+            c_dropped = csv.column("dropped_frames");
+  REQUIRE(c_dropped == static_cast<int>(csv.header.size()) - 1);  // appended after the existing columns
+  REQUIRE(c_frame >= 0);
+  REQUIRE(c_ttc >= 0);
+  bool found = false;
+  for (const auto& row : csv.rows) {
+    REQUIRE(row.size() == csv.header.size());
+    const int n = std::stoi(row[std::size_t(c_frame)]);
+    CHECK(std::stod(row[std::size_t(c_t)]) == doctest::Approx((n - 1) / spec.fps).epsilon(1e-5));
+    CHECK(std::stoi(row[std::size_t(c_dropped)]) == (n == last_lost + 1 ? lost : 0));
+    if (n != last_lost + 1) continue;
+    found = true;
+    REQUIRE(row[std::size_t(c_skip)] == "evaluated");
+    CHECK(std::stoi(row[std::size_t(c_ref)]) == first_lost - 1);
+    const double dt_s = std::stod(row[std::size_t(c_dt)]);
+    CHECK(dt_s == doctest::Approx((lost + 1) / spec.fps).epsilon(1e-3));
+    // TTC = dt / (s - 1) = Z / v at the current frame, measured over the 11 periods.
+    const double true_ttc_s = loom::sim::truth_at(spec, n - 1).ttc_s;
+    const double ttc_s = std::stod(row[std::size_t(c_ttc)]);
+    MESSAGE("across the gap: dt " << dt_s << " s, TTC " << ttc_s << " s, true " << true_ttc_s << " s");
+    CHECK(ttc_s == doctest::Approx(true_ttc_s).epsilon(0.15));
+  }
+  CHECK(found);
+}
+
 TEST_CASE("a folder that is not a recording is refused with a clear error") {
   loom::test::TempFolder temp;
   loom::sim::ReplayOptions options;
