@@ -26,7 +26,8 @@ ExpansionDetectorConfig ExpansionDetectorConfig::paper() {
   c.ttc_threshold_s = 0.0;
   c.relative_ttc_threshold_s = 0.0;
   c.expansion_consensus = false;
-  c.require_centre_on_obstacle = false;
+  c.require_in_path = false;
+  c.noise_sigmas = 0.0;
   c.min_kept_points = 3;
   c.min_hull_fraction = 0.0;
   c.confirm_window_frames = 1;

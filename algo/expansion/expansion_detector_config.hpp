@@ -118,14 +118,29 @@ struct ExpansionDetectorConfig {
   // decided by its extreme points, the least-squares scale by all of them.
   // Off, a 9-point set in GOPR0200 passes on its hull alone (4 false alarms).
   bool require_model_agreement = true;
-  // "About to hit": the centre of expansion lies on the obstacle. Off by
-  // default: on real flights the camera rotates and approaches at an angle,
-  // which moves the fixed point of the similarity by rotation / (s - 1),
-  // often outside the ROI (the glass wall of himax/test_10, the car of
-  // test_23, the walker of DSCN2571 are all approached so). The ROI itself
-  // (62 of 92 deg) is the paper's "in the path" test.
-  bool require_centre_on_obstacle = false;
-  float centre_margin_fraction = 0.15f;
+  // "In the path" (departure; seed 000 takes the 62 deg ROI as the path):
+  // a set is an obstacle only when its centre of expansion lies on it. For
+  // a static scene seen from a translating camera every surface expands
+  // about the focus of expansion (the image of the direction of travel);
+  // a surface in the path contains it, a roadside wall, a bollard or a
+  // parked car beside the path does not, however fast it expands. The
+  // camera's rotation (a bicycle's bounce, a drone's yaw) shifts a single
+  // set's fixed point by rotation / (s - 1); comparing the set with the
+  // background set of the same pair removes it (in_path_centre,
+  // expansion_measure.hpp). The centre's uncertainty comes from the
+  // measured residuals of both fits; the box is widened by noise_sigmas of it.
+  bool require_in_path = true;
+  // The corridor the vehicle sweeps, as a fraction of the obstacle's box on
+  // each side: the centre of expansion may miss the obstacle's box by this
+  // much and it is still hit. 0.5 reads "the vehicle is about as wide as the
+  // obstacle" (a small drone, or a bicycle and its rider, against a person
+  // or a pole); without telemetry the obstacle's range, and so the
+  // vehicle's size in pixels, is not known.
+  float path_margin_fraction = 0.5f;
+  // Confidence, in standard deviations of the measured matching noise, for
+  // "the set expands" (s - 1 against the scale's sigma), "the set and its
+  // background differ", and the in-path margin. 2: 95 % one-sided.
+  double noise_sigmas = 2.0;
   // A consensus set needs this many kept points to be measured: nine points
   // spread over an obstacle fix its scale to a few percent, while sets of
   // six occur by chance among a few hundred loose matches (6: 6 false

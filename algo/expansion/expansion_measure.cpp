@@ -94,6 +94,34 @@ double pairwise_distance_scale(Span<const Point2f> ref, Span<const Point2f> cur,
   return *mid;
 }
 
+double linear_map_sigma(const ConsensusSetStats& set) {
+  if (set.inliers < 3 || !(set.spread_rms_px > 0)) return std::numeric_limits<double>::infinity();
+  return set.residual_rms_px / (set.spread_rms_px * std::sqrt(static_cast<double>(set.inliers)));
+}
+
+bool in_path_centre(const ConsensusSetStats& set, const ConsensusSetStats& background, double sigmas, Point2f* centre,
+                    double* centre_sigma_px) {
+  if (!set.has_model || !background.has_model) return false;
+  // A = a + ib, t = tx + i ty; e = (t_set - t_bg) / (A_bg - A_set).
+  const double da = background.model.a - set.model.a, db = background.model.b - set.model.b;
+  const double den = da * da + db * db;
+  const double sigma_set = linear_map_sigma(set), sigma_bg = linear_map_sigma(background);
+  const double sigma_diff = std::hypot(sigma_set, sigma_bg);
+  if (!std::isfinite(sigma_diff) || !(std::sqrt(den) > sigmas * sigma_diff)) return false;
+  const double nx = set.model.tx - background.model.tx, ny = set.model.ty - background.model.ty;
+  const double ex = (nx * da + ny * db) / den, ey = (ny * da - nx * db) / den;
+  // Noise: each set's centroid displacement (rms / sqrt n) and its linear
+  // map's error acting over the distance from its centroid to e.
+  const double dist_set = std::hypot(set.ref_centroid.x - ex, set.ref_centroid.y - ey);
+  const double dist_bg = std::hypot(background.ref_centroid.x - ex, background.ref_centroid.y - ey);
+  const double c_set = set.residual_rms_px / std::sqrt(static_cast<double>(set.inliers));
+  const double c_bg = background.residual_rms_px / std::sqrt(static_cast<double>(background.inliers));
+  const double var = c_set * c_set + c_bg * c_bg + std::pow(dist_set * sigma_set, 2) + std::pow(dist_bg * sigma_bg, 2);
+  *centre = Point2f{static_cast<float>(ex), static_cast<float>(ey)};
+  *centre_sigma_px = std::sqrt(var) / std::sqrt(den);
+  return true;
+}
+
 namespace {
 
 // Eq. (3)-(4): the convex hull of `points` into *hull and its area.
@@ -114,9 +142,40 @@ Span<const Point2f> set_points(const FixedVector<Point2f, cap::kMaxMatches>& pts
   return scratch->set_points.span();
 }
 
-bool centre_on_box(const Point2f& c, const BoundingBox& box, float margin_fraction) {
-  const float mx = margin_fraction * box.width(), my = margin_fraction * box.height();
+// `c` within `box` widened by margin_fraction of its size and by margin_px.
+bool centre_on_box(const Point2f& c, const BoundingBox& box, float margin_fraction, double margin_px) {
+  const double mx = margin_fraction * box.width() + margin_px, my = margin_fraction * box.height() + margin_px;
   return c.x >= box.min_x - mx && c.x <= box.max_x + mx && c.y >= box.min_y - my && c.y <= box.max_y + my;
+}
+
+// The set's residual noise about its similarity and the spread of its
+// reference points: what linear_map_sigma needs.
+void model_noise(int label, const ExpansionScratch* scratch, ConsensusSetStats* st) {
+  double cx = 0, cy = 0, sq_residual = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < scratch->ref_points.size(); ++i) {
+    if (scratch->set_label[i] != label) continue;
+    const Point2f& p = scratch->ref_points[i];
+    const Point2f q = st->model.apply(p);
+    const double ex = q.x - scratch->cur_points[i].x, ey = q.y - scratch->cur_points[i].y;
+    sq_residual += ex * ex + ey * ey;
+    cx += p.x;
+    cy += p.y;
+    ++n;
+  }
+  if (n == 0) return;
+  cx /= n;
+  cy /= n;
+  double sq_spread = 0;
+  for (std::size_t i = 0; i < scratch->ref_points.size(); ++i) {
+    if (scratch->set_label[i] != label) continue;
+    const double dx = scratch->ref_points[i].x - cx, dy = scratch->ref_points[i].y - cy;
+    sq_spread += dx * dx + dy * dy;
+  }
+  st->ref_centroid = Point2f{static_cast<float>(cx), static_cast<float>(cy)};
+  // Four parameters fitted: the residual has n - 2 points' worth of freedom (2 per point).
+  st->residual_rms_px = n > 2 ? std::sqrt(sq_residual / (n - 2)) : 0.0;
+  st->spread_rms_px = std::sqrt(sq_spread / n);
 }
 
 // Eq. 2-6 for the growing matches of consensus set `label`.
@@ -174,8 +233,12 @@ void peel_consensus_sets(const ExpansionDetectorConfig& config, float roi_width_
     remaining -= r.inliers;
     ConsensusSetStats st = set_stats(model, scratch);
     st.model_scale = r.model.scale();
+    st.model = r.model;
+    st.has_model = true;
+    model_noise(model, scratch, &st);
+    // The similarity's own fixed point, until in_path_centre removes the rotation.
     st.has_centre = r.model.fixed_point(&st.centre);
-    st.centre_on_set = st.has_centre && centre_on_box(st.centre, st.box, config.centre_margin_fraction);
+    st.centre_on_set = st.has_centre && centre_on_box(st.centre, st.box, 0.0f, 0.0);
     scratch->sets.push_back(st);
   }
 }
@@ -234,8 +297,12 @@ SetVerdict judge_set(const ExpansionDetectorConfig& config, const ConsensusSetSt
     }
   }
   const bool big_enough = st.hull_cur_px2 >= config.min_hull_fraction * roi_area_px2;
-  const bool heading_at_it = !config.expansion_consensus || !config.require_centre_on_obstacle || st.centre_on_set;
-  v.state = big_enough && heading_at_it && st.inliers >= std::max(3, config.min_kept_points) && v.margin >= 1.0;
+  const bool heading_at_it = !config.expansion_consensus || !config.require_in_path || st.centre_on_set;
+  // The expansion must stand out of the set's own measured noise.
+  const bool significant = !config.expansion_consensus || !(config.noise_sigmas > 0) ||
+                           st.model_scale - 1.0 > config.noise_sigmas * linear_map_sigma(st);
+  v.state = big_enough && heading_at_it && significant && st.inliers >= std::max(3, config.min_kept_points) &&
+            v.margin >= 1.0;
   return v;
 }
 
@@ -249,6 +316,7 @@ void clear_measurement(ExpansionResult* out) {
   out->zones = FreeZones{};
   out->expansion_centre = Point2f{};
   out->centre_on_obstacle = false;
+  out->centre_sigma_px = 0;
   out->consensus_sets = 0;
   out->background_ratio_c = out->relative_ratio_c = 0;
   out->margin = 0;
@@ -314,7 +382,15 @@ void measure_expansion(const FeatureFrame& ref, const FeatureFrame& cur, Span<co
     const ConsensusSetStats* background = nullptr;
     for (std::size_t j = 0; j < scratch->sets.size(); ++j)
       if (j != k && (background == nullptr || scratch->sets[j].inliers > background->inliers)) background = &scratch->sets[j];
-    const SetVerdict v = judge_set(config, scratch->sets[k], background, out->interval_s, roi_area);
+    ConsensusSetStats& set = scratch->sets[k];
+    if (background != nullptr && in_path_centre(set, *background, config.noise_sigmas, &set.centre, &set.centre_sigma_px)) {
+      set.has_centre = true;
+      set.centre_on_set = centre_on_box(set.centre, set.box, config.path_margin_fraction,
+                                        config.noise_sigmas * set.centre_sigma_px);
+    } else {
+      set.centre_on_set = true;  // nothing to compare with: the ROI is the path
+    }
+    const SetVerdict v = judge_set(config, set, background, out->interval_s, roi_area);
     const bool better = best < 0 || (v.state && !best_verdict.state) ||
                         (v.state == best_verdict.state && v.margin > best_verdict.margin);
     if (better) {
@@ -342,6 +418,7 @@ void measure_expansion(const FeatureFrame& ref, const FeatureFrame& cur, Span<co
   if (out->scale > 1.0 && out->interval_s > 0) out->ttc_s = out->interval_s / (out->scale - 1.0);
   out->expansion_centre = st.has_centre ? st.centre : Point2f{};
   out->centre_on_obstacle = st.centre_on_set;
+  out->centre_sigma_px = st.centre_sigma_px;
   out->background_ratio_c = best_verdict.background_ratio_c;
   out->relative_ratio_c = best_verdict.relative_ratio_c;
   out->margin = best_verdict.margin;

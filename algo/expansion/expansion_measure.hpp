@@ -16,6 +16,7 @@
 #include "algo/expansion/expansion_detector_config.hpp"
 #include "algo/expansion/expansion_result.hpp"
 #include "algo/expansion/features.hpp"
+#include "algo/expansion/similarity_fit.hpp"
 
 namespace loom {
 
@@ -23,8 +24,14 @@ namespace loom {
 struct ConsensusSetStats {
   int inliers = 0;
   double model_scale = 0;       // the similarity's linear scale
+  bool has_model = false;
+  Similarity2 model;            // p_cur = A p_ref + t, A = s R(theta)
+  double residual_rms_px = 0;   // of the set's points about the model (the matching noise, measured)
+  double spread_rms_px = 0;     // RMS distance of the set's reference points from their centroid
+  Point2f ref_centroid;
   bool has_centre = false;
-  Point2f centre;               // the similarity's fixed point
+  Point2f centre;               // the centre of expansion (see in_path_centre)
+  double centre_sigma_px = 0;   // its standard deviation, from the measured noise
   bool centre_on_set = false;   // centre within the set's box (with margin)
   BoundingBox box;              // current frame
   double hull_ref_px2 = 0, hull_cur_px2 = 0;
@@ -54,6 +61,23 @@ struct ExpansionScratch {
 // Pairs are taken in a fixed stride order up to the scratch capacity.
 double pairwise_distance_scale(Span<const Point2f> ref, Span<const Point2f> cur, float min_distance_px,
                                FixedVector<float, cap::kMaxPairwiseSamples>* ratios);
+
+// The standard deviation of a set's linear map A (complex a + ib) from its
+// measured residual noise: sigma_A = rms / (spread * sqrt(n)), the least-
+// squares variance of a similarity's linear part over n points.
+double linear_map_sigma(const ConsensusSetStats& set);
+
+// Departure ("in the path"): the centre of expansion of `set` with the
+// camera's rotation removed by comparing it with `background` (another set
+// of the same pair). Both sets see the same focus of expansion e and the
+// same rotation flow r: p_cur = A (p_ref - e) + e + r, so t = (1 - A) e + r
+// for each, and e = (t_set - t_bg) / (A_bg - A_set) (complex arithmetic,
+// points as x + iy). Without a background set, or when the two linear maps
+// do not differ by more than `sigmas` standard deviations (one surface, or
+// both far), the rotation cannot be separated: false, and the set is taken
+// as in the path (the ROI is the path, the paper's rule).
+bool in_path_centre(const ConsensusSetStats& set, const ConsensusSetStats& background, double sigmas, Point2f* centre,
+                    double* centre_sigma_px);
 
 // The Eq. 7 thresholds for a pair `interval_s` apart (see ttc_threshold_s).
 void thresholds_for_interval(const ExpansionDetectorConfig& config, double interval_s, double* size_threshold,

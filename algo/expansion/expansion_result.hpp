@@ -60,6 +60,7 @@ struct ExpansionResult {
   double scale = 0;            // linear expansion of the kept points (consensus model or sqrt ratio_c)
   double ttc_s = -1;           // interval_s / (scale - 1); -1 when not approaching
   Point2f expansion_centre;    // ROI pixels; the fixed point of the kept points' similarity
+  double centre_sigma_px = 0;  // its standard deviation (0: the similarity's own fixed point, rotation not removed)
   bool centre_on_obstacle = false;
   int consensus_sets = 0;      // how many were found
   // The reported set against the rest of the view (departure: the looming

@@ -7,7 +7,7 @@ namespace loom::host {
 const char* const kDetectorOptionNames[] = {"--paper",          "--feature",         "--interval-frames",
                                             "--interval-s",     "--ttc-threshold-s", "--ratio",
                                             "--area-threshold", "--size-threshold", "--relative-ttc-threshold-s",
-                                            "--camera-fov-deg"};
+                                            "--camera-fov-deg", "--no-in-path",      "--noise-sigmas"};
 
 namespace {
 bool parse_feature(const std::string& s, FeatureKind* kind) {
@@ -52,6 +52,15 @@ bool detector_config_from_args(const CliArgs& args, ExpansionDetectorConfig* con
       return false;
     }
     config->relative_ttc_threshold_s = v;
+  }
+  if (args.has("--no-in-path")) config->require_in_path = false;
+  if (args.has("--noise-sigmas")) {  // 0 turns the noise tests off
+    const double v = args.get_double("--noise-sigmas", -1);
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      *error = "--noise-sigmas needs a number >= 0 (0: off)";
+      return false;
+    }
+    config->noise_sigmas = v;
   }
   config->interval_frames = static_cast<int>(std::lround(frames));
   config->match_ratio = static_cast<float>(ratio);

@@ -44,7 +44,7 @@ void usage() {
       "  loom_sim campaign --flights N --seed S --out OUT [--jobs J]\n"
       "  loom_sim fly --scenario FILE --out OUT [--seed S] [--textures DIR] [--quiet]\n"
       "detector options (replay, demo): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
-      "  --interval-s S --ttc-threshold-s S --relative-ttc-threshold-s S (0: off) --ratio R\n"
+      "  --interval-s S --ttc-threshold-s S --relative-ttc-threshold-s S (0: off) --no-in-path --noise-sigmas Z --ratio R\n"
       "  --area-threshold A --size-threshold S --camera-fov-deg D (diagonal field of view of the camera)\n"
       "data: --data DIR (default %s)\n",
       LOOM_DEFAULT_DATA_DIR);

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 
 #include "host_sim/replay/detection_picture.hpp"
@@ -12,7 +13,8 @@ namespace loom::host {
 const char* detections_csv_header() {
   return "frame,t_s,keypoints,matches,growing,kept,ratio_mkp,ratio_c,scale,ttc_s,state,obstacle,hover,"
          "reference_frame,interval_s,area_threshold,size_threshold,zone_left_px,zone_right_px,zone_up_px,"
-         "zone_down_px,skip,command,label,dropped_frames";
+         "zone_down_px,skip,command,label,dropped_frames,trigger,margin,centre_x_px,centre_y_px,centre_sigma_px,"
+         "centre_on_obstacle";
 }
 
 namespace {
@@ -79,13 +81,15 @@ void CsvDetectionSink::close() {
 void CsvDetectionSink::on_frame(const hal::CameraFrame& frame, const ExpansionResult& r, hal::VehicleCommand command) {
   if (csv_ == nullptr) return;
   const int n = std::fprintf(
-      csv_, "%lld,%.6f,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%lld,%.4f,%.4f,%.4f,%.1f,%.1f,%.1f,%.1f,%s,%s,%d,%u\n",
+      csv_, "%lld,%.6f,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%lld,%.4f,%.4f,%.4f,%.1f,%.1f,%.1f,%.1f,%s,%s,%d,%u,%s,%.3f,%.1f,%.1f,%.1f,%d\n",
       static_cast<long long>(frame.source_id), static_cast<double>(frame.timestamp_us) * 1e-6, r.keypoints, r.matches,
       r.growing, r.kept, r.ratio_mkp, r.ratio_c, r.scale, r.ttc_s, r.state ? 1 : 0, r.obstacle ? 1 : 0,
       r.hover ? 1 : 0, static_cast<long long>(r.reference_frame_index), r.interval_s, r.area_threshold,
       r.size_threshold, static_cast<double>(r.zones.left_px), static_cast<double>(r.zones.right_px),
       static_cast<double>(r.zones.up_px), static_cast<double>(r.zones.down_px), to_string(r.skip),
-      hal::to_string(command), frame.label, static_cast<unsigned>(frame.frames_dropped_before));
+      hal::to_string(command), frame.label, static_cast<unsigned>(frame.frames_dropped_before), to_string(r.trigger),
+      std::isfinite(r.margin) ? r.margin : 0.0, static_cast<double>(r.expansion_centre.x),
+      static_cast<double>(r.expansion_centre.y), r.centre_sigma_px, r.centre_on_obstacle ? 1 : 0);
   if (n < 0) ++write_errors_;
   ++rows_;
   if (!r.obstacle) return;

@@ -163,7 +163,10 @@ TEST_CASE("the consensus keeps the obstacle and drops wild matches that would in
 }
 
 TEST_CASE("an expansion whose centre lies off the obstacle is not one the camera is heading at") {
-  // Points in the right part of the ROI expanding about a centre far to the left.
+  // Points in the right part of the ROI expanding about a centre far to the
+  // left, and a still background on the left: the two sets' comparison puts
+  // the centre of expansion at (-200, 75), off the obstacle (a roadside
+  // object passed by).
   FramePair f;
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -172,15 +175,47 @@ TEST_CASE("an expansion whose centre lies off the obstacle is not one the camera
     const Point2f p{150 + 40 * u(rng), 40 + 70 * u(rng)};
     f.add(p, 5, Point2f{centre.x + 1.4f * (p.x - centre.x), centre.y + 1.4f * (p.y - centre.y)}, 7);
   }
+  for (int i = 0; i < 40; ++i) {
+    const Point2f p{10 + 100 * u(rng), 10 + 130 * u(rng)};
+    f.add(p, 5, Point2f{p.x + 0.2f * (u(rng) - 0.5f), p.y + 0.2f * (u(rng) - 0.5f)}, 5.1f);
+  }
   f.finish();
   ExpansionDetectorConfig c;
   c.ttc_threshold_s = 0;  // the paper's fixed 1.2 / 1.7
-  c.require_centre_on_obstacle = true;
+  c.relative_ttc_threshold_s = 0;
+  c.require_in_path = true;
   const auto r = measure(f, c);
   CHECK_FALSE(r->centre_on_obstacle);
+  CHECK(r->expansion_centre.x == doctest::Approx(centre.x).epsilon(0.05));
   CHECK_FALSE(r->state);
-  c.require_centre_on_obstacle = false;
+  c.require_in_path = false;
   CHECK(measure(f, c)->state);
+}
+
+TEST_CASE("an expansion about a centre on the obstacle is in the path, with the camera rotating") {
+  // The same obstacle expanding about a centre on itself, the whole view
+  // shifted by a rotation flow of (12, -5) px: its own fixed point is then
+  // far off, the comparison with the background puts it back on the obstacle.
+  FramePair f;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Point2f centre{170, 75}, flow{12, -5};
+  for (int i = 0; i < 30; ++i) {
+    const Point2f p{150 + 40 * u(rng), 40 + 70 * u(rng)};
+    f.add(p, 5, Point2f{centre.x + 1.4f * (p.x - centre.x) + flow.x, centre.y + 1.4f * (p.y - centre.y) + flow.y}, 7);
+  }
+  for (int i = 0; i < 40; ++i) {
+    const Point2f p{10 + 100 * u(rng), 10 + 130 * u(rng)};
+    f.add(p, 5, Point2f{p.x + flow.x + 0.2f * (u(rng) - 0.5f), p.y + flow.y + 0.2f * (u(rng) - 0.5f)}, 5.1f);
+  }
+  f.finish();
+  ExpansionDetectorConfig c;
+  c.ttc_threshold_s = 0;
+  c.relative_ttc_threshold_s = 0;
+  const auto r = measure(f, c);
+  CHECK(r->centre_on_obstacle);
+  CHECK(r->expansion_centre.x == doctest::Approx(centre.x).epsilon(0.05));
+  CHECK(r->state);
 }
 
 TEST_CASE("thresholds follow the interval when a time-to-contact threshold is configured") {
