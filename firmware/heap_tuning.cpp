@@ -1,6 +1,12 @@
 // See heap_tuning.hpp.
 #include "firmware/heap_tuning.hpp"
 
+// __GLIBC__ is defined by the C library's own headers (features.h), not by
+// the compiler: without a standard header before the test below, the
+// function compiled to "return false" and the thresholds were never set
+// (every frame then mapped, faulted in and trimmed OpenCV's scratch).
+#include <cstddef>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
