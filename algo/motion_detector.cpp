@@ -243,23 +243,8 @@ void MotionDetector::build_pyramid(const GreyImageView& frame, Pyramid* pyramid)
 }
 
 int MotionDetector::track(const Pyramid& a, const Pyramid& b, const Point2f* from, int n, Point2f* to,
-                          std::uint8_t* ok, double min_eigen, int window_px, const Homography* prediction) {
+                          std::uint8_t* ok, double min_eigen, int window_px) {
   if (n <= 0) return 0;
-  // The forward search starts where the prediction sends each point (kept
-  // inside the image), so LK needs fewer iterations per level to converge
-  // on the same minimum. The backward search always starts from the
-  // forward result with no prediction, so the round-trip check stays an
-  // independent test.
-  int flags = 0;
-  if (prediction != nullptr) {
-    const float max_px = static_cast<float>(b_width_px_ - 1), max_py = static_cast<float>(b_height_px_ - 1);
-    for (int i = 0; i < n; ++i) {
-      const Point2f g = apply_homography(*prediction, from[i]);
-      const bool finite = std::isfinite(g.x) && std::isfinite(g.y);
-      to[i] = finite ? Point2f{std::clamp(g.x, 0.0f, max_px), std::clamp(g.y, 0.0f, max_py)} : from[i];
-    }
-    flags = cv::OPTFLOW_USE_INITIAL_FLOW;
-  }
   const cv::Size win(window_px, window_px);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, config_.lk_max_iterations,
                                   config_.lk_epsilon_px);
@@ -267,7 +252,7 @@ int MotionDetector::track(const Pyramid& a, const Pyramid& b, const Point2f* fro
   cv::Mat fwd(n, 1, CV_8UC1, status_fwd_), bwd(n, 1, CV_8UC1, status_bwd_), err(n, 1, CV_32FC1, error_);
   {
     ForeignCallScope scope(observer_);
-    cv::calcOpticalFlowPyrLK(a.mats, b.mats, from_mat, to_mat, fwd, err, win, lk_levels_, criteria, flags, min_eigen);
+    cv::calcOpticalFlowPyrLK(a.mats, b.mats, from_mat, to_mat, fwd, err, win, lk_levels_, criteria, 0, min_eigen);
     cv::calcOpticalFlowPyrLK(b.mats, a.mats, to_mat, back_mat, bwd, err, win, lk_levels_, criteria, 0, min_eigen);
   }
   const float fb2 = static_cast<float>(config_.forward_backward_max_px * config_.forward_backward_max_px);
@@ -301,11 +286,8 @@ MotionFrameStatus MotionDetector::fit_background(MotionDiagnostics* d) {
   const int n = d->corners;
   corner_tracks_.resize(std::size_t(n));
   corner_ok_.resize(std::size_t(n));
-  // The background's last motion G_{t-1} predicts this one (a camera's
-  // motion changes little over one frame interval).
   d->tracked = track(prev, cur, corners_.data(), n, corner_tracks_.data(), corner_ok_.data(),
-                     config_.lk_min_eigen_threshold, config_.lk_window_px,
-                     config_.lk_predict_from_background && have_g_tm1_ ? &g_tm1_ : nullptr);
+                     config_.lk_min_eigen_threshold, config_.lk_window_px);
   if (d->tracked < config_.fit.min_inliers) return MotionFrameStatus::kTooFewTracks;
   fit_src_.clear();
   fit_dst_.clear();
@@ -430,7 +412,7 @@ void MotionDetector::detect_moving(double dt_s, MotionDiagnostics* d, MotionDete
   moving_to_.resize(std::size_t(n));
   d->candidates_tracked = track(pyramids_[1 - newest_pyramid_], pyramids_[newest_pyramid_], moving_from_.data(), n,
                                 moving_to_.data(), moving_ok_, config_.moving_min_eigen_threshold,
-                                config_.moving_lk_window_px, config_.lk_predict_from_background ? &g_t_ : nullptr);
+                                config_.moving_lk_window_px);
   prune(g_t_, moving_from_.data(), moving_to_.data(), moving_ok_, n);
   d->moving_points = static_cast<int>(kept_from_.size());
   cluster(true, dt_s, d, out);

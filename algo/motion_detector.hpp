@@ -102,13 +102,6 @@ struct MotionDetectorConfig {
   // within this distance of where it started (the seed's
   // ||M_t + (M_t)^-1||; about 1 px is the usual value).
   double forward_backward_max_px = 1.0;
-  // The forward LK search of a point starts where the background motion
-  // sends it instead of where it was: G_{t-1} for the background corners
-  // (the camera's motion a frame ago), G_t for the points on B (g_t, the
-  // seed's III.1.b.iii prediction). LK then converges in fewer iterations
-  // on the same objective; the backward search of the round-trip check is
-  // never seeded. False: every search starts at the point itself.
-  bool lk_predict_from_background = true;
   // --- a.iii: background homography (algo/homography.hpp). ---
   // The inlier threshold is 1 px, not the fit's 2 px default: walkers move
   // 1-2 px a frame at 320 px, and at 2 px their corners join the consensus
@@ -297,7 +290,7 @@ class MotionDetector {
   // LK from pyramid a to b for `n` points, then back; writes the forward
   // positions and whether each passed both directions and the check.
   int track(const Pyramid& a, const Pyramid& b, const Point2f* from, int n, Point2f* to, std::uint8_t* ok,
-            double min_eigen, int window_px, const Homography* prediction);
+            double min_eigen, int window_px);
   MotionFrameStatus fit_background(MotionDiagnostics* d);
   void find_candidates(MotionDiagnostics* d);
   void link_changed_cells();
