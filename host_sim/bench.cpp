@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "algo/expansion_detector.hpp"
+#include "firmware/heap_tuning.hpp"
 #include "hal/sim/host_clock.hpp"
 #include "host_sim/approach_scene.hpp"
 #include "host_sim/sequence_eval.hpp"
@@ -90,6 +91,10 @@ void print_row(const char* size, const char* mode, const Timing& t) {
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
+  // The heap as the firmware sets it at start-up (DetectionApp::init), so
+  // that the bench times what the detect task runs: with glibc's defaults
+  // OpenCV's per-frame scratch is faulted in and trimmed every frame.
+  fw::keep_freed_heap_memory();
   const std::vector<Mode> modes = bench_modes();
   std::printf("size-expansion detector, one thread, per-frame time in ms (detect+describe+match+measure)\n");
   std::printf("%-8s %-14s %7s %9s %9s %9s %10s\n", "size", "mode", "frames", "median", "p90", "max", "keypoints");
