@@ -4,8 +4,10 @@ function(loom_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE loom_host_sim doctest::doctest)
   target_compile_definitions(${name} PRIVATE
-    LOOM_DATA_DIR="${LOOM_SHARED_DATA_DIR}" LOOM_TOOLS_DIR="${LOOM_SHARED_TOOLS_DIR}"
+    LOOM_DEFAULT_DATA_DIR="${LOOM_SHARED_DATA_DIR}" "LOOM_DATA_DIR=loom_test_data_dir()"
+    LOOM_TOOLS_DIR="${LOOM_SHARED_TOOLS_DIR}"
     LOOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/data_dir.hpp)
   loom_project_warnings(${name})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)
