@@ -264,6 +264,99 @@ void legend_row(int row, const std::string& swatch, const std::string& label, st
           "dominant-baseline=\"middle\">" + escaped(label) + "</text></g>\n";
 }
 
+void draw_header(const ViewAxes& a, const std::string& input_title, std::string* svg) {
+  std::string& s = *svg;
+  const std::string w = px(kCanvasWidth_px), h = px(kCanvasHeight_px);
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + w + "\" height=\"" + h + "\" viewBox=\"0 0 " + w +
+       " " + h + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  s += "<rect x=\"0\" y=\"0\" width=\"" + w + "\" height=\"" + h + "\" fill=\"white\"/>\n";
+  const std::string title = input_title.empty() ? a.title : input_title + ": " + a.title;
+  s += "<text x=\"" + px(kPlotLeft_px) + "\" y=\"24\" font-size=\"15\">" + escaped(title) + "</text>\n";
+}
+
+// Every obstacle at t = 0, and the moving ones again at end_s; true when
+// one moved (the legend then names its second outline).
+bool draw_obstacles(const Frame& f, const PlotInput& input, PlotView view, double end_s, std::string* svg) {
+  bool any_moving = false;
+  for (const SceneObject& o : input.obstacles) {
+    draw_outline(f, outline_of(o, 0.0, view), false, svg);
+    if (moves(o) && end_s > 0.0) {
+      draw_outline(f, outline_of(o, end_s, view), true, svg);
+      any_moving = true;
+    }
+  }
+  return any_moving;
+}
+
+// The "x,y x,y ..." of a polyline; coords answers false for a point to skip.
+template <typename Iterator, typename Coords>
+std::string points_of(const Frame& f, PlotView view, Iterator begin, Iterator end, const Coords& coords) {
+  std::string pts;
+  for (auto it = begin; it != end; ++it) {
+    double x = 0.0, y = 0.0, z = 0.0;
+    if (!coords(*it, &x, &y, &z)) continue;
+    const ViewPoint p = project(view, x, y, z);
+    pts += (pts.empty() ? "" : " ") + px(f.x_px(p.h)) + "," + px(f.y_px(p.v));
+  }
+  return pts;
+}
+
+void draw_mission(const Frame& f, const PlotInput& input, PlotView view, std::string* svg) {
+  if (input.waypoints_ned.empty()) return;
+  std::string& s = *svg;
+  const std::string pts = points_of(f, view, input.waypoints_ned.begin(), input.waypoints_ned.end(),
+                                    [](const NedPoint& p, double* x, double* y, double* z) {
+                                      *x = p.x_m, *y = p.y_m, *z = p.z_m;
+                                      return true;
+                                    });
+  s += "<polyline class=\"mission\" points=\"" + pts +
+       "\" fill=\"none\" stroke=\"black\" stroke-width=\"1.2\" stroke-dasharray=\"7 4\"/>\n";
+  for (const NedPoint& p : input.waypoints_ned) {
+    const ViewPoint q = project(view, p.x_m, p.y_m, p.z_m);
+    s += "<circle class=\"waypoint\" cx=\"" + px(f.x_px(q.h)) + "\" cy=\"" + px(f.y_px(q.v)) +
+         "\" r=\"3\" fill=\"white\" stroke=\"black\"/>\n";
+  }
+}
+
+void draw_trajectories(const Frame& f, const PlotInput& input, PlotView view, std::string* svg) {
+  for (const PlotTrajectory& tr : input.trajectories) {
+    const std::string pts = points_of(f, view, tr.samples.begin(), tr.samples.end(),
+                                      [](const TrajectorySample& p, double* x, double* y, double* z) {
+                                        *x = p.x_m, *y = p.y_m, *z = p.z_m;
+                                        return finite(p);
+                                      });
+    if (pts.empty()) continue;
+    *svg += "<polyline class=\"trajectory\" points=\"" + pts + "\" fill=\"none\" stroke=\"" +
+            colour_of(tr.colour_index) + "\" stroke-width=\"2\"/>\n";
+  }
+}
+
+void draw_legend(const PlotInput& input, bool any_moving, double end_s, std::string* svg) {
+  int row = 0;
+  for (const PlotTrajectory& tr : input.trajectories)
+    legend_row(row++,
+               std::string("<line x1=\"0\" y1=\"0\" x2=\"24\" y2=\"0\" stroke=\"") + colour_of(tr.colour_index) +
+                   "\" stroke-width=\"2\"/>",
+               tr.label.empty() ? "flight" : tr.label, svg);
+  if (!input.waypoints_ned.empty())
+    legend_row(row++, "<line x1=\"0\" y1=\"0\" x2=\"24\" y2=\"0\" stroke=\"black\" stroke-dasharray=\"7 4\"/>",
+               "mission path", svg);
+  if (!input.obstacles.empty())
+    legend_row(row++,
+               "<rect x=\"0\" y=\"-6\" width=\"24\" height=\"12\" fill=\"#bbbbbb\" fill-opacity=\"0.6\" "
+               "stroke=\"#444444\"/>",
+               "obstacle at t = 0", svg);
+  if (any_moving) {
+    char label[64];
+    std::snprintf(label, sizeof label, "moving obstacle at t = %.1f s", end_s);
+    legend_row(row++,
+               "<rect x=\"0\" y=\"-6\" width=\"24\" height=\"12\" fill=\"none\" stroke=\"#555555\" "
+               "stroke-dasharray=\"5 3\"/>",
+               label, svg);
+  }
+}
+
 }  // namespace
 
 const char* to_string(PlotView view) {
@@ -279,82 +372,13 @@ std::string flight_plot_svg(const PlotInput& input, PlotView view) {
   const double end_s = end_time_of(input);
   const Frame f = frame_for(input, view, end_s);
   const ViewAxes a = axes_of(view);
-  const std::string w = px(kCanvasWidth_px), h = px(kCanvasHeight_px);
   std::string s;
-  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + w + "\" height=\"" + h + "\" viewBox=\"0 0 " + w +
-       " " + h + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  s += "<rect x=\"0\" y=\"0\" width=\"" + w + "\" height=\"" + h + "\" fill=\"white\"/>\n";
-  const std::string title = input.title.empty() ? a.title : input.title + ": " + a.title;
-  s += "<text x=\"" + px(kPlotLeft_px) + "\" y=\"24\" font-size=\"15\">" + escaped(title) + "</text>\n";
+  draw_header(a, input.title, &s);
   draw_axes(f, a, &s);
-
-  bool any_moving = false;
-  for (const SceneObject& o : input.obstacles) {
-    draw_outline(f, outline_of(o, 0.0, view), false, &s);
-    if (moves(o) && end_s > 0.0) {
-      draw_outline(f, outline_of(o, end_s, view), true, &s);
-      any_moving = true;
-    }
-  }
-
-  const auto points_of = [&](const auto& begin, const auto& end, const auto& coords) {
-    std::string pts;
-    for (auto it = begin; it != end; ++it) {
-      double x = 0.0, y = 0.0, z = 0.0;
-      if (!coords(*it, &x, &y, &z)) continue;
-      const ViewPoint p = project(view, x, y, z);
-      pts += (pts.empty() ? "" : " ") + px(f.x_px(p.h)) + "," + px(f.y_px(p.v));
-    }
-    return pts;
-  };
-  if (!input.waypoints_ned.empty()) {
-    const std::string pts = points_of(input.waypoints_ned.begin(), input.waypoints_ned.end(),
-                                      [](const NedPoint& p, double* x, double* y, double* z) {
-                                        *x = p.x_m, *y = p.y_m, *z = p.z_m;
-                                        return true;
-                                      });
-    s += "<polyline class=\"mission\" points=\"" + pts +
-         "\" fill=\"none\" stroke=\"black\" stroke-width=\"1.2\" stroke-dasharray=\"7 4\"/>\n";
-    for (const NedPoint& p : input.waypoints_ned) {
-      const ViewPoint q = project(view, p.x_m, p.y_m, p.z_m);
-      s += "<circle class=\"waypoint\" cx=\"" + px(f.x_px(q.h)) + "\" cy=\"" + px(f.y_px(q.v)) +
-           "\" r=\"3\" fill=\"white\" stroke=\"black\"/>\n";
-    }
-  }
-  for (const PlotTrajectory& tr : input.trajectories) {
-    const std::string pts = points_of(tr.samples.begin(), tr.samples.end(),
-                                      [](const TrajectorySample& p, double* x, double* y, double* z) {
-                                        *x = p.x_m, *y = p.y_m, *z = p.z_m;
-                                        return finite(p);
-                                      });
-    if (pts.empty()) continue;
-    s += "<polyline class=\"trajectory\" points=\"" + pts + "\" fill=\"none\" stroke=\"" +
-         colour_of(tr.colour_index) + "\" stroke-width=\"2\"/>\n";
-  }
-
-  int row = 0;
-  for (const PlotTrajectory& tr : input.trajectories)
-    legend_row(row++,
-               std::string("<line x1=\"0\" y1=\"0\" x2=\"24\" y2=\"0\" stroke=\"") + colour_of(tr.colour_index) +
-                   "\" stroke-width=\"2\"/>",
-               tr.label.empty() ? "flight" : tr.label, &s);
-  if (!input.waypoints_ned.empty())
-    legend_row(row++, "<line x1=\"0\" y1=\"0\" x2=\"24\" y2=\"0\" stroke=\"black\" stroke-dasharray=\"7 4\"/>",
-               "mission path", &s);
-  if (!input.obstacles.empty())
-    legend_row(row++,
-               "<rect x=\"0\" y=\"-6\" width=\"24\" height=\"12\" fill=\"#bbbbbb\" fill-opacity=\"0.6\" "
-               "stroke=\"#444444\"/>",
-               "obstacle at t = 0", &s);
-  if (any_moving) {
-    char label[64];
-    std::snprintf(label, sizeof label, "moving obstacle at t = %.1f s", end_s);
-    legend_row(row++,
-               "<rect x=\"0\" y=\"-6\" width=\"24\" height=\"12\" fill=\"none\" stroke=\"#555555\" "
-               "stroke-dasharray=\"5 3\"/>",
-               label, &s);
-  }
+  const bool any_moving = draw_obstacles(f, input, view, end_s, &s);
+  draw_mission(f, input, view, &s);
+  draw_trajectories(f, input, view, &s);
+  draw_legend(input, any_moving, end_s, &s);
   s += "</svg>\n";
   return s;
 }
