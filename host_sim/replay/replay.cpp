@@ -13,15 +13,9 @@
 #include "host_sim/replay/csv_detection_sink.hpp"
 
 namespace loom::host {
-bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::string* error) {
-  hal::sim::RecordedCamera camera;
-  hal::sim::RecordedCameraConfig camera_config;
-  camera_config.frame_rate_hz = options.frame_rate_hz;
-  const hal::sim::RecordingOpenResult opened = camera.open(options.recording_dir.c_str(), camera_config);
-  if (!opened.ok()) {
-    *error = opened.message;
-    return false;
-  }
+namespace {
+
+fw::AppConfig replay_app_config(const ReplayOptions& options, const hal::sim::RecordedCamera& camera) {
   fw::AppConfig config;
   config.width_px = camera.width_px();
   config.height_px = camera.height_px();
@@ -37,54 +31,55 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
     const double step_s = quantile_of(steps_s, 0.5);
     if (step_s > 0) config.camera_rate_hz = 1.0 / step_s;
   }
+  return config;
+}
 
-  CsvDetectionSink sink;
-  if (!sink.open(options.out_dir, options.write_pictures, camera.width_px(), camera.height_px(), error)) return false;
-  hal::sim::RecordingAutopilot autopilot;
-  hal::VehicleState state;
-  state.valid = true;
-  autopilot.set_state(state);
-  hal::SteppedClock schedule_clock;
-  hal::sim::HostMonotonicClock task_timer;
-  fw::DetectionApp app(schedule_clock, task_timer);
-  if (!app.init(config, &camera, &autopilot, &sink)) {
-    *error = std::string("start-up failed: ") + app.error();
-    return false;
-  }
-  if (options.report != nullptr) {
-    std::fprintf(options.report, "start-up: %s, %zu bytes of pools for %dx%d\n", fw::version_string(),
-                 fw::DetectionApp::startup_bytes(config),
-                 config.width_px, config.height_px);
-    app.print_memory_map(options.report);
-  }
-  const auto period_us = static_cast<std::int64_t>(1e6 / config.camera_rate_hz + 0.5);
-  // Per-frame task times (host timer) for the median / p90 report.
-  const fw::Scheduler& scheduler = app.scheduler();
+void report_startup(const fw::AppConfig& config, const fw::DetectionApp& app, std::FILE* report) {
+  std::fprintf(report, "start-up: %s, %zu bytes of pools for %dx%d\n", fw::version_string(),
+               fw::DetectionApp::startup_bytes(config),
+               config.width_px, config.height_px);
+  app.print_memory_map(report);
+}
+
+// Per-frame task times (host timer) for the median / p90 report.
+struct FrameTimes {
+  std::vector<double> detect_ms, motion_track_ms;
+};
+
+// Ticks the app one camera period at a time to the end of the recording
+// (or max_frames), timing the frames that ran the tasks.
+FrameTimes run_frames(const ReplayOptions& options, std::int64_t period_us, hal::SteppedClock* schedule_clock,
+                      fw::DetectionApp* app) {
+  const fw::Scheduler& scheduler = app->scheduler();
   const int detect_task = scheduler.find_task("detect");
   const int motion_task = scheduler.find_task("motion");
   const int track_task = scheduler.find_task("track");
-  std::vector<double> detect_ms, motion_track_ms;
+  FrameTimes times;
   const auto frame_limit = static_cast<std::uint32_t>(options.max_frames > 0 ? options.max_frames : 0);
-  while (!app.end_of_stream() && (frame_limit == 0 || app.counters().frames_captured < frame_limit)) {
+  while (!app->end_of_stream() && (frame_limit == 0 || app->counters().frames_captured < frame_limit)) {
     const std::uint32_t runs_before = detect_task >= 0 ? scheduler.task_stats(std::size_t(detect_task)).runs : 0;
-    const std::uint32_t frames_before = app.counters().motion_frames;
-    app.tick();
-    schedule_clock.advance_us(period_us);
+    const std::uint32_t frames_before = app->counters().motion_frames;
+    app->tick();
+    schedule_clock->advance_us(period_us);
     if (detect_task >= 0 && scheduler.task_stats(std::size_t(detect_task)).runs != runs_before)
-      detect_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(detect_task)).last_time_us));
-    if (motion_task >= 0 && track_task >= 0 && app.counters().motion_frames != frames_before)
-      motion_track_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(motion_task)).last_time_us +
-                                              scheduler.task_stats(std::size_t(track_task)).last_time_us));
+      times.detect_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(detect_task)).last_time_us));
+    if (motion_task >= 0 && track_task >= 0 && app->counters().motion_frames != frames_before)
+      times.motion_track_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(motion_task)).last_time_us +
+                                                    scheduler.task_stats(std::size_t(track_task)).last_time_us));
   }
-  summary->detect_median_ms = quantile_of(detect_ms, 0.5);
-  summary->detect_p90_ms = quantile_of(detect_ms, 0.9);
-  summary->motion_track_ms = motion_track_ms;
-  summary->motion_track_median_ms = quantile_of(motion_track_ms, 0.5);
-  summary->motion_track_p90_ms = quantile_of(motion_track_ms, 0.9);
-  summary->track_rows = sink.track_rows();
-  sink.close();
-  autopilot.write_csv((options.out_dir + "/commands.csv").c_str());
+  return times;
+}
 
+void summarise_times(const FrameTimes& times, ReplaySummary* summary) {
+  summary->detect_median_ms = quantile_of(times.detect_ms, 0.5);
+  summary->detect_p90_ms = quantile_of(times.detect_ms, 0.9);
+  summary->motion_track_ms = times.motion_track_ms;
+  summary->motion_track_median_ms = quantile_of(times.motion_track_ms, 0.5);
+  summary->motion_track_p90_ms = quantile_of(times.motion_track_ms, 0.9);
+}
+
+void summarise_counters(const fw::DetectionApp& app, const CsvDetectionSink& sink, const fw::AppConfig& config,
+                        ReplaySummary* summary) {
   const fw::AppCounters& c = app.counters();
   summary->frames = static_cast<int>(c.frames_captured);
   summary->evaluated = static_cast<int>(c.frames_evaluated);
@@ -103,22 +98,59 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
   summary->coasting_held_back = static_cast<int>(c.coasting_held_back);
   summary->pyramid_reallocations = app.motion_detector().pyramid_reallocations();
   summary->refused_track_births = app.tracker().counters().refused_births;
+}
 
-  if (options.report != nullptr) {
-    fw::print_budget_report(app.scheduler(), options.report);
-    std::fprintf(options.report,
-                 "replay: frames=%d evaluated=%d obstacle_frames=%d hover_frames=%d camera_errors=%d "
-                 "dropped_busy=%u stale_hovers=%u pictures=%d first_obstacle_frame=%lld dropped_frames=%d "
-                 "capture_gaps=%d\n",
-                 summary->frames, summary->evaluated, summary->obstacle_frames, summary->hover_frames,
-                 summary->camera_errors, c.frames_dropped_busy, c.stale_hovers, summary->pictures,
-                 summary->first_obstacle_frame, summary->dropped_frames, summary->capture_gaps);
-    std::fprintf(options.report,
-                 "timing per frame (host): detect median %.2f ms p90 %.2f ms; motion+track median %.2f ms p90 %.2f ms "
-                 "(%u motion frames, %u without a background model); tracks.csv rows=%d\n",
-                 summary->detect_median_ms, summary->detect_p90_ms, summary->motion_track_median_ms,
-                 summary->motion_track_p90_ms, c.motion_frames, c.motion_failures, summary->track_rows);
+void report_replay(const fw::DetectionApp& app, const ReplaySummary& summary, std::FILE* report) {
+  const fw::AppCounters& c = app.counters();
+  fw::print_budget_report(app.scheduler(), report);
+  std::fprintf(report,
+               "replay: frames=%d evaluated=%d obstacle_frames=%d hover_frames=%d camera_errors=%d "
+               "dropped_busy=%u stale_hovers=%u pictures=%d first_obstacle_frame=%lld dropped_frames=%d "
+               "capture_gaps=%d\n",
+               summary.frames, summary.evaluated, summary.obstacle_frames, summary.hover_frames,
+               summary.camera_errors, c.frames_dropped_busy, c.stale_hovers, summary.pictures,
+               summary.first_obstacle_frame, summary.dropped_frames, summary.capture_gaps);
+  std::fprintf(report,
+               "timing per frame (host): detect median %.2f ms p90 %.2f ms; motion+track median %.2f ms p90 %.2f ms "
+               "(%u motion frames, %u without a background model); tracks.csv rows=%d\n",
+               summary.detect_median_ms, summary.detect_p90_ms, summary.motion_track_median_ms,
+               summary.motion_track_p90_ms, c.motion_frames, c.motion_failures, summary.track_rows);
+}
+
+}  // namespace
+
+bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::string* error) {
+  hal::sim::RecordedCamera camera;
+  hal::sim::RecordedCameraConfig camera_config;
+  camera_config.frame_rate_hz = options.frame_rate_hz;
+  const hal::sim::RecordingOpenResult opened = camera.open(options.recording_dir.c_str(), camera_config);
+  if (!opened.ok()) {
+    *error = opened.message;
+    return false;
   }
+  const fw::AppConfig config = replay_app_config(options, camera);
+
+  CsvDetectionSink sink;
+  if (!sink.open(options.out_dir, options.write_pictures, camera.width_px(), camera.height_px(), error)) return false;
+  hal::sim::RecordingAutopilot autopilot;
+  hal::VehicleState state;
+  state.valid = true;
+  autopilot.set_state(state);
+  hal::SteppedClock schedule_clock;
+  hal::sim::HostMonotonicClock task_timer;
+  fw::DetectionApp app(schedule_clock, task_timer);
+  if (!app.init(config, &camera, &autopilot, &sink)) {
+    *error = std::string("start-up failed: ") + app.error();
+    return false;
+  }
+  if (options.report != nullptr) report_startup(config, app, options.report);
+  const auto period_us = static_cast<std::int64_t>(1e6 / config.camera_rate_hz + 0.5);
+  summarise_times(run_frames(options, period_us, &schedule_clock, &app), summary);
+  summary->track_rows = sink.track_rows();
+  sink.close();
+  autopilot.write_csv((options.out_dir + "/commands.csv").c_str());
+  summarise_counters(app, sink, config, summary);
+  if (options.report != nullptr) report_replay(app, *summary, options.report);
   if (sink.write_errors() > 0) {
     *error = "some output could not be written";
     return false;
