@@ -89,6 +89,10 @@ FrameList read_frame_list(const std::string& path, std::size_t frame_count, cons
   return FrameList::kRead;
 }
 
+RecordingOpenResult failure(RecordingError error, std::string message) {
+  return RecordingOpenResult{error, std::move(message)};
+}
+
 std::string size_text(int width_px, int height_px) {
   return std::to_string(width_px) + "x" + std::to_string(height_px);
 }
@@ -130,29 +134,50 @@ void RecordedCamera::close() {
 
 RecordingOpenResult RecordedCamera::open(const char* directory, const RecordedCameraConfig& config) {
   close();
-  auto fail = [this](RecordingError error, std::string message) {
-    close();
-    return RecordingOpenResult{error, std::move(message)};
-  };
+  RecordingOpenResult result = load(directory, config);
+  if (!result.ok()) close();
+  return result;
+}
+
+RecordingOpenResult RecordedCamera::load(const char* directory, const RecordedCameraConfig& config) {
   if (directory == nullptr || directory[0] == '\0')
-    return fail(RecordingError::kBadConfig, "no recording folder given");
+    return failure(RecordingError::kBadConfig, "no recording folder given");
   if (!std::isfinite(config.frame_rate_hz) || config.frame_rate_hz <= 0.0)
-    return fail(RecordingError::kBadConfig,
-                "frame_rate_hz must be finite and > 0, got " + std::to_string(config.frame_rate_hz));
+    return failure(RecordingError::kBadConfig,
+                   "frame_rate_hz must be finite and > 0, got " + std::to_string(config.frame_rate_hz));
 
   const std::string folder = directory;
   const std::string prefix = folder.back() == '/' ? folder : folder + "/";
   if (prefix.size() + kMaxFrameNameChars + 1 > sizeof path_)
-    return fail(RecordingError::kPathTooLong, folder + ": longer than " +
-                                                  std::to_string(cap::kMaxPathChars - kMaxFrameNameChars - 2) +
-                                                  " characters");
+    return failure(RecordingError::kPathTooLong, folder + ": longer than " +
+                                                     std::to_string(cap::kMaxPathChars - kMaxFrameNameChars - 2) +
+                                                     " characters");
 
-  // 1. List: keep strict frame names, count the rest.
-  DIR* listing = ::opendir(directory);
-  if (listing == nullptr)
-    return fail(RecordingError::kCannotList, folder + ": " + std::strerror(errno));
   std::vector<FrameEntry> frames;
   std::uint32_t ignored = 0;
+  RecordingOpenResult result = list_frames(directory, folder, &frames, &ignored);
+  if (result.ok()) result = order_frames(folder, &frames);
+  if (!result.ok()) return result;
+
+  // From here on the frame list is the object's, so build_frame_path() works.
+  frames_ = std::move(frames);
+  std::memcpy(path_, prefix.c_str(), prefix.size() + 1);
+  prefix_chars_ = prefix.size();
+
+  result = check_headers();
+  if (result.ok()) result = read_labels(prefix + "labels.txt");
+  if (result.ok()) result = read_timestamps(prefix + "timestamps.txt", folder, config.frame_rate_hz);
+  if (!result.ok()) return result;
+  ignored_names_ = ignored;
+  return RecordingOpenResult{};
+}
+
+// 1. List: keep strict frame names, count the rest.
+RecordingOpenResult RecordedCamera::list_frames(const char* directory, const std::string& folder,
+                                                std::vector<FrameEntry>* frames, std::uint32_t* ignored) {
+  DIR* listing = ::opendir(directory);
+  if (listing == nullptr)
+    return failure(RecordingError::kCannotList, folder + ": " + std::strerror(errno));
   bool too_many = false;
   for (const dirent* entry = ::readdir(listing); entry != nullptr; entry = ::readdir(listing)) {
     const char* name = entry->d_name;
@@ -161,40 +186,41 @@ RecordingOpenResult RecordedCamera::open(const char* directory, const RecordedCa
       continue;
     ParsedName parsed;
     if (!parse_frame_name(name, &parsed)) {
-      ++ignored;
+      ++*ignored;
       continue;
     }
-    if (frames.size() == static_cast<std::size_t>(cap::kMaxRecordingFrames)) {
+    if (frames->size() == static_cast<std::size_t>(cap::kMaxRecordingFrames)) {
       too_many = true;
       break;
     }
     FrameEntry frame;
     frame.id = parsed.id;
     frame.digit_count = parsed.digit_count;
-    frames.push_back(frame);
+    frames->push_back(frame);
   }
   ::closedir(listing);
   if (too_many)
-    return fail(RecordingError::kTooManyFrames,
-                folder + ": more than " + std::to_string(cap::kMaxRecordingFrames) + " frames");
-  if (frames.empty())
-    return fail(RecordingError::kNoFrames, folder + ": no frame_N.pgm (" + std::to_string(ignored) +
-                                               " other names ignored)");
+    return failure(RecordingError::kTooManyFrames,
+                   folder + ": more than " + std::to_string(cap::kMaxRecordingFrames) + " frames");
+  if (frames->empty())
+    return failure(RecordingError::kNoFrames, folder + ": no frame_N.pgm (" + std::to_string(*ignored) +
+                                                  " other names ignored)");
+  return RecordingOpenResult{};
+}
 
-  // 2. Order by N; the same N twice would make the order ambiguous.
-  std::sort(frames.begin(), frames.end(),
+// 2. Order by N; the same N twice would make the order ambiguous.
+RecordingOpenResult RecordedCamera::order_frames(const std::string& folder, std::vector<FrameEntry>* frames) {
+  std::sort(frames->begin(), frames->end(),
             [](const FrameEntry& a, const FrameEntry& b) { return a.id < b.id; });
-  for (std::size_t i = 1; i < frames.size(); ++i)
-    if (frames[i].id == frames[i - 1].id)
-      return fail(RecordingError::kDuplicateFrame,
-                  folder + ": two files for frame number " + std::to_string(frames[i].id));
+  for (std::size_t i = 1; i < frames->size(); ++i)
+    if ((*frames)[i].id == (*frames)[i - 1].id)
+      return failure(RecordingError::kDuplicateFrame,
+                     folder + ": two files for frame number " + std::to_string((*frames)[i].id));
+  return RecordingOpenResult{};
+}
 
-  // From here on the frame list is the object's, so build_frame_path() works.
-  frames_ = std::move(frames);
-  std::memcpy(path_, prefix.c_str(), prefix.size() + 1);
-  prefix_chars_ = prefix.size();
-
-  // 3. Every header: readable, within capacity, one common size.
+// 3. Every header: readable, within capacity, one common size.
+RecordingOpenResult RecordedCamera::check_headers() {
   build_frame_path(frames_[0]);
   const std::string first_path = path_;
   for (std::size_t i = 0; i < frames_.size(); ++i) {
@@ -202,75 +228,87 @@ RecordingOpenResult RecordedCamera::open(const char* directory, const RecordedCa
     PgmInfo info;
     const PgmError error = read_pgm_info(path_, &info);
     if (error != PgmError::kOk)
-      return fail(RecordingError::kBadFrame, std::string(path_) + ": " + to_string(error));
+      return failure(RecordingError::kBadFrame, std::string(path_) + ": " + to_string(error));
     if (info.width_px > cap::kMaxImageWidth_px || info.height_px > cap::kMaxImageHeight_px)
-      return fail(RecordingError::kFrameTooLarge,
-                  std::string(path_) + ": " + size_text(info.width_px, info.height_px) +
-                      " is larger than the frame buffer capacity " +
-                      size_text(cap::kMaxImageWidth_px, cap::kMaxImageHeight_px));
+      return failure(RecordingError::kFrameTooLarge,
+                     std::string(path_) + ": " + size_text(info.width_px, info.height_px) +
+                         " is larger than the frame buffer capacity " +
+                         size_text(cap::kMaxImageWidth_px, cap::kMaxImageHeight_px));
     if (i == 0) {
       width_px_ = info.width_px;
       height_px_ = info.height_px;
     } else if (info.width_px != width_px_ || info.height_px != height_px_) {
-      return fail(RecordingError::kMixedSizes,
-                  std::string(path_) + ": " + size_text(info.width_px, info.height_px) + " but " +
-                      first_path + " (the first frame) is " + size_text(width_px_, height_px_));
+      return failure(RecordingError::kMixedSizes,
+                     std::string(path_) + ": " + size_text(info.width_px, info.height_px) + " but " +
+                         first_path + " (the first frame) is " + size_text(width_px_, height_px_));
     }
   }
+  return RecordingOpenResult{};
+}
 
-  // 4. labels.txt: exactly one 0 or 1 per frame.
+// 4. labels.txt: exactly one 0 or 1 per frame.
+RecordingOpenResult RecordedCamera::read_labels(const std::string& labels_path) {
   std::vector<std::string> tokens;
   std::string problem;
-  const std::string labels_path = prefix + "labels.txt";
   switch (read_frame_list(labels_path, frames_.size(), "labels", &tokens, &problem)) {
     case FrameList::kAbsent: break;
-    case FrameList::kBad: return fail(RecordingError::kBadLabels, problem);
+    case FrameList::kBad: return failure(RecordingError::kBadLabels, problem);
     case FrameList::kRead:
       for (std::size_t i = 0; i < tokens.size(); ++i) {
         if (tokens[i] != "0" && tokens[i] != "1")
-          return fail(RecordingError::kBadLabels, labels_path + ": label " + std::to_string(i + 1) + " is '" +
-                                                      tokens[i] + "' (0 or 1 expected)");
+          return failure(RecordingError::kBadLabels, labels_path + ": label " + std::to_string(i + 1) + " is '" +
+                                                         tokens[i] + "' (0 or 1 expected)");
         frames_[i].label = static_cast<std::int8_t>(tokens[i][0] - '0');
       }
       has_labels_ = true;
       break;
   }
+  return RecordingOpenResult{};
+}
 
-  // 5. timestamps.txt: one finite time in seconds per frame, strictly
-  // increasing at microsecond resolution; otherwise (N - N_first) /
-  // frame_rate_hz: N is the capture index, so a jump in N (frames dropped
-  // when the recording was made) is a gap in time, and the first frame is at 0.
-  const std::string times_path = prefix + "timestamps.txt";
+// 5. timestamps.txt: one finite time in seconds per frame, strictly
+// increasing at microsecond resolution; otherwise (N - N_first) /
+// frame_rate_hz: N is the capture index, so a jump in N (frames dropped
+// when the recording was made) is a gap in time, and the first frame is at 0.
+RecordingOpenResult RecordedCamera::read_timestamps(const std::string& times_path, const std::string& folder,
+                                                    double frame_rate_hz) {
+  std::vector<std::string> tokens;
+  std::string problem;
   switch (read_frame_list(times_path, frames_.size(), "times", &tokens, &problem)) {
-    case FrameList::kAbsent:
-      for (std::size_t i = 0; i < frames_.size(); ++i) {
-        const double t_us = static_cast<double>(frames_[i].id - frames_[0].id) * 1e6 / config.frame_rate_hz;
-        if (t_us > kMaxAbsTimestamp_s * 1e6)
-          return fail(RecordingError::kBadTimestamps,
-                      folder + ": frame numbers " + std::to_string(frames_[0].id) + " to " +
-                          std::to_string(frames_[i].id) + " span more than 1e9 s at this frame rate");
-        frames_[i].timestamp_us = std::llround(t_us);
-      }
-      break;
-    case FrameList::kBad: return fail(RecordingError::kBadTimestamps, problem);
-    case FrameList::kRead:
-      for (std::size_t i = 0; i < tokens.size(); ++i) {
-        const std::string where = times_path + ": time " + std::to_string(i + 1) + " '" + tokens[i] + "'";
-        char* end = nullptr;
-        const double t_s = std::strtod(tokens[i].c_str(), &end);
-        if (end == tokens[i].c_str() || *end != '\0')
-          return fail(RecordingError::kBadTimestamps, where + " is not a number");
-        if (!std::isfinite(t_s) || std::fabs(t_s) > kMaxAbsTimestamp_s)
-          return fail(RecordingError::kBadTimestamps, where + " is not a finite time in seconds");
-        frames_[i].timestamp_us = std::llround(t_s * 1e6);
-        if (i > 0 && frames_[i].timestamp_us <= frames_[i - 1].timestamp_us)
-          return fail(RecordingError::kBadTimestamps, where + " does not increase (microsecond resolution)");
-      }
-      has_timestamps_ = true;
-      break;
+    case FrameList::kAbsent: return timestamps_from_numbers(folder, frame_rate_hz);
+    case FrameList::kBad: return failure(RecordingError::kBadTimestamps, problem);
+    case FrameList::kRead: return timestamps_from_tokens(times_path, tokens);
   }
+  return RecordingOpenResult{};
+}
 
-  ignored_names_ = ignored;
+RecordingOpenResult RecordedCamera::timestamps_from_numbers(const std::string& folder, double frame_rate_hz) {
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const double t_us = static_cast<double>(frames_[i].id - frames_[0].id) * 1e6 / frame_rate_hz;
+    if (t_us > kMaxAbsTimestamp_s * 1e6)
+      return failure(RecordingError::kBadTimestamps,
+                     folder + ": frame numbers " + std::to_string(frames_[0].id) + " to " +
+                         std::to_string(frames_[i].id) + " span more than 1e9 s at this frame rate");
+    frames_[i].timestamp_us = std::llround(t_us);
+  }
+  return RecordingOpenResult{};
+}
+
+RecordingOpenResult RecordedCamera::timestamps_from_tokens(const std::string& times_path,
+                                                           const std::vector<std::string>& tokens) {
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    const std::string where = times_path + ": time " + std::to_string(i + 1) + " '" + tokens[i] + "'";
+    char* end = nullptr;
+    const double t_s = std::strtod(tokens[i].c_str(), &end);
+    if (end == tokens[i].c_str() || *end != '\0')
+      return failure(RecordingError::kBadTimestamps, where + " is not a number");
+    if (!std::isfinite(t_s) || std::fabs(t_s) > kMaxAbsTimestamp_s)
+      return failure(RecordingError::kBadTimestamps, where + " is not a finite time in seconds");
+    frames_[i].timestamp_us = std::llround(t_s * 1e6);
+    if (i > 0 && frames_[i].timestamp_us <= frames_[i - 1].timestamp_us)
+      return failure(RecordingError::kBadTimestamps, where + " does not increase (microsecond resolution)");
+  }
+  has_timestamps_ = true;
   return RecordingOpenResult{};
 }
 

@@ -93,6 +93,17 @@ class RecordedCamera final : public hal::Camera {
   };
 
   void close();
+  // open()'s steps, in order; each answers kOk or the failure open() returns
+  // (open() then closes the camera).
+  RecordingOpenResult load(const char* directory, const RecordedCameraConfig& config);
+  static RecordingOpenResult list_frames(const char* directory, const std::string& folder,
+                                         std::vector<FrameEntry>* frames, std::uint32_t* ignored);
+  static RecordingOpenResult order_frames(const std::string& folder, std::vector<FrameEntry>* frames);
+  RecordingOpenResult check_headers();
+  RecordingOpenResult read_labels(const std::string& labels_path);
+  RecordingOpenResult read_timestamps(const std::string& times_path, const std::string& folder, double frame_rate_hz);
+  RecordingOpenResult timestamps_from_numbers(const std::string& folder, double frame_rate_hz);
+  RecordingOpenResult timestamps_from_tokens(const std::string& times_path, const std::vector<std::string>& tokens);
   void build_frame_path(const FrameEntry& frame);
   void set_error(const char* reason);
 
