@@ -143,8 +143,9 @@ int WorldRenderer::texture_index(const std::string& key, const std::string& name
   return static_cast<int>(textures_.size()) - 1;
 }
 
-bool WorldRenderer::init(const World& world, int width_px, int height_px, double fov_diag_deg, std::string* error) {
-  camera_ = PinholeCamera{};
+namespace {
+
+bool check_init_arguments(const World& world, int width_px, int height_px, double fov_diag_deg, std::string* error) {
   if (width_px < 16 || height_px < 16 || width_px > cap::kMaxImageWidth_px || height_px > cap::kMaxImageHeight_px) {
     return fail(error, "image size outside 16 px .. cap::kMaxImage{Width,Height}_px");
   }
@@ -163,18 +164,56 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
   if (!std::isfinite(e.light_gain) || !std::isfinite(e.light_amplitude) || !std::isfinite(e.light_period_s)) {
     return fail(error, "light parameters must be finite");
   }
+  return true;
+}
+
+// The scale of a part's texture when its object sets none (texels_per_m <= 0).
+double part_texels_per_m(const ObjectPart& part, const Texture& t, double texels_per_m) {
+  if (texels_per_m > 0.0) return texels_per_m;
+  const WorldBox& b = part.box;
+  const double sx = b.max.x - b.min.x, sy = b.max.y - b.min.y, sz = b.max.z - b.min.z;
+  // The texture spans the largest face: the half round of a cylinder
+  // (what one view sees), else the largest of the box's three faces.
+  if (part.cylinder) return cover_texels_per_m(t, 0.5 * kPi * 0.5 * sx, sz);
+  if (sy * sz >= sx * sz && sy * sz >= sx * sy) return cover_texels_per_m(t, sy, sz);
+  if (sx * sz >= sx * sy) return cover_texels_per_m(t, sx, sz);
+  return cover_texels_per_m(t, sx, sy);
+}
+
+}  // namespace
+
+bool WorldRenderer::init(const World& world, int width_px, int height_px, double fov_diag_deg, std::string* error) {
+  camera_ = PinholeCamera{};
+  if (!check_init_arguments(world, width_px, height_px, fov_diag_deg, error)) return false;
   world_ = world;
   textures_.clear();
   texture_keys_.clear();
   part_looks_.clear();
+  if (!build_environment_maps(error) || !build_part_looks(error)) return false;
+  if (part_looks_.size() > static_cast<std::size_t>(kMaxWorldParts)) return fail(error, "more than kMaxWorldParts parts");
 
+  camera_ = make_pinhole_camera(width_px, height_px, fov_diag_deg);
+  size_buffers(width_px, height_px);
+  if (error != nullptr) error->clear();
+  return true;
+}
+
+WorldRenderer::SurfaceLook WorldRenderer::surface_look(int texture, double texels_per_m) const {
+  const Texture& t = textures_[static_cast<std::size_t>(texture)];
+  SurfaceLook look;
+  look.texture = texture;
+  look.texels_per_m = texels_per_m;
+  look.u_per_m = texels_per_m / t.width_px();
+  look.v_per_m = texels_per_m / t.height_px();
+  return look;
+}
+
+bool WorldRenderer::build_environment_maps(std::string* error) {
+  const Environment& e = world_.environment;
   const auto surface = [&](const std::string& name, double texels_per_m, SurfaceLook* look) {
-    look->texture = texture_index(name, name, false, 0, error);
-    if (look->texture < 0) return false;
-    const Texture& t = textures_[static_cast<std::size_t>(look->texture)];
-    look->texels_per_m = texels_per_m;
-    look->u_per_m = texels_per_m / t.width_px();
-    look->v_per_m = texels_per_m / t.height_px();
+    const int texture = texture_index(name, name, false, 0, error);
+    if (texture < 0) return false;
+    *look = surface_look(texture, texels_per_m);
     return true;
   };
   SurfaceLook floor, ceiling, walls;
@@ -210,7 +249,11 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
   plane(kIdWallMinY, walls, 1, -e.room_half_width_m, 0, 0.0, walls.u_per_m, 2, wall_v0, walls.v_per_m);
   plane(kIdWallMaxY, walls, 1, e.room_half_width_m, 0, 0.0, -walls.u_per_m, 2, wall_v0, walls.v_per_m);
   plane(kIdBackdrop, walls, 0, e.room_max_x_m, 1, 0.5, walls.u_per_m, 2, 1.0, walls.v_per_m);
+  return true;
+}
 
+// One look per solid part, in object order, from the parts' shapes at t = 0.
+bool WorldRenderer::build_part_looks(std::string* error) {
   for (std::size_t i = 0; i < world_.objects.size(); ++i) {
     const SceneObject& object = world_.objects[i];
     if (!(object.size_m.x > 0.0 && object.size_m.y > 0.0 && object.size_m.z > 0.0) || !(object.bottom_m >= 0.0)) {
@@ -223,34 +266,13 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
     const Texture& t = textures_[static_cast<std::size_t>(texture)];
     ObjectPart parts[kMaxObjectParts];
     const int n = object_parts(object, 0.0, parts);
-    for (int p = 0; p < n; ++p) {
-      const WorldBox& b = parts[p].box;
-      const double sx = b.max.x - b.min.x, sy = b.max.y - b.min.y, sz = b.max.z - b.min.z;
-      double texels_per_m = object.texels_per_m;
-      if (!(texels_per_m > 0.0)) {
-        // The texture spans the largest face: the half round of a cylinder
-        // (what one view sees), else the largest of the box's three faces.
-        if (parts[p].cylinder) {
-          texels_per_m = cover_texels_per_m(t, 0.5 * kPi * 0.5 * sx, sz);
-        } else if (sy * sz >= sx * sz && sy * sz >= sx * sy) {
-          texels_per_m = cover_texels_per_m(t, sy, sz);
-        } else if (sx * sz >= sx * sy) {
-          texels_per_m = cover_texels_per_m(t, sx, sz);
-        } else {
-          texels_per_m = cover_texels_per_m(t, sx, sy);
-        }
-      }
-      SurfaceLook look;
-      look.texture = texture;
-      look.texels_per_m = texels_per_m;
-      look.u_per_m = texels_per_m / t.width_px();
-      look.v_per_m = texels_per_m / t.height_px();
-      part_looks_.push_back(look);
-    }
+    for (int p = 0; p < n; ++p)
+      part_looks_.push_back(surface_look(texture, part_texels_per_m(parts[p], t, object.texels_per_m)));
   }
-  if (part_looks_.size() > static_cast<std::size_t>(kMaxWorldParts)) return fail(error, "more than kMaxWorldParts parts");
+  return true;
+}
 
-  camera_ = make_pinhole_camera(width_px, height_px, fov_diag_deg);
+void WorldRenderer::size_buffers(int width_px, int height_px) {
   column_u_.resize(static_cast<std::size_t>(width_px));
   row_v_.resize(static_cast<std::size_t>(height_px));
   for (int x = 0; x < width_px; ++x) column_u_[static_cast<std::size_t>(x)] = (x + 0.5 - camera_.cx_px) / camera_.focal_px;
@@ -268,9 +290,7 @@ bool WorldRenderer::init(const World& world, int width_px, int height_px, double
   ids_.assign(pixels, 0);
   row_t_.assign(static_cast<std::size_t>(width_px), 0.0);
   radiance_.assign(pixels, 0.0f);
-  accumulated_.assign(e.motion_blur_samples > 1 ? pixels : 0, 0.0f);
-  if (error != nullptr) error->clear();
-  return true;
+  accumulated_.assign(world_.environment.motion_blur_samples > 1 ? pixels : 0, 0.0f);
 }
 
 // Parts at the frame's time, projected to screen rectangles (1 px margin,

@@ -114,6 +114,12 @@ class WorldRenderer {
   struct Frame;  // per-sample state (world_renderer.cpp)
 
   int texture_index(const std::string& key, const std::string& name, bool flat, int flat_grey, std::string* error);
+  // init()'s steps after the checks: the room's surfaces, the objects' parts,
+  // the per-pixel and per-part buffers.
+  SurfaceLook surface_look(int texture, double texels_per_m) const;
+  bool build_environment_maps(std::string* error);
+  bool build_part_looks(std::string* error);
+  void size_buffers(int width_px, int height_px);
   void setup_frame(double t_s, const CameraPose& pose, Frame* frame) const;
   WorldVec pixel_ray(const Frame& frame, double u, double v) const;
   Hit trace(const Frame& frame, const WorldVec& d, const int* candidates, int candidate_count) const;
