@@ -122,6 +122,237 @@ class EventLog {
   std::FILE* out_;
 };
 
+QuadrotorState initial_state(const Scenario& scenario) {
+  QuadrotorState initial;
+  initial.position_ned_m[0] = scenario.start_ned.x_m;
+  initial.position_ned_m[1] = scenario.start_ned.y_m;
+  initial.position_ned_m[2] = scenario.start_ned.z_m;
+  initial.yaw_rad = scenario.start_yaw_deg * kPi / 180.0;
+  return initial;
+}
+
+bool load_mission(const Scenario& scenario, fw::DetectionApp* app) {
+  if (scenario.kind == ScenarioKind::kHover)
+    return app->load_hover(scenario.waypoints_ned.back(), scenario.hold_duration_s);
+  return app->load_path(scenario.start_ned, scenario.waypoints_ned.data(), int(scenario.waypoints_ned.size()));
+}
+
+// One outcome per object, nothing encountered yet.
+void prepare_outcomes(const Scenario& scenario, const World& world, FlightResult* result) {
+  const std::size_t object_count = world.objects.size();
+  result->obstacles.resize(object_count);
+  for (std::size_t i = 0; i < object_count; ++i) {
+    ObstacleOutcome& o = result->obstacles[i];
+    o.object_index = int(i);
+    o.obstacle_class = world.objects[i].obstacle_class;
+    o.untextured = world.objects[i].untextured;
+    o.test_obstacle = is_test_obstacle(scenario, i);
+  }
+}
+
+// A tick is one camera period, flown by the model in whole steps.
+struct TickTiming {
+  double period_s = 0.0;
+  std::int64_t period_us = 0;
+  int steps_per_tick = 1;
+  double step_s = 0.0;
+  int max_ticks = 0;
+};
+
+TickTiming tick_timing(const Scenario& scenario, const FlightOptions& options) {
+  TickTiming timing;
+  timing.period_s = 1.0 / scenario.camera.fps_hz;
+  timing.period_us = static_cast<std::int64_t>(std::llround(1e6 * timing.period_s));
+  timing.steps_per_tick = std::max(1, int(std::lround(timing.period_s / options.vehicle.step_s)));
+  timing.step_s = timing.period_s / timing.steps_per_tick;
+  timing.max_ticks = int(std::ceil(scenario.max_duration_s / timing.period_s));
+  return timing;
+}
+
+// Renders the tick's frame into `frames`; with motion blur the exposure
+// ends at the pose the current velocity reaches.
+void render_frame(const WorldRenderer& renderer, const World& world, const QuadrotorState& s, double t,
+                  const WorldRenderer::CameraPose& pose, std::uint64_t frame_seed, PrerenderedFrames* frames) {
+  WorldRenderer::CameraPose end_pose = pose;
+  const bool blur = world.environment.motion_blur_samples > 1;
+  if (blur) {  // the pose at the end of the exposure, at the current velocity
+    const double exposure_s = world.environment.exposure_s;
+    end_pose.position_ned_m.x += s.velocity_ned_mps[0] * exposure_s;
+    end_pose.position_ned_m.y += s.velocity_ned_mps[1] * exposure_s;
+    end_pose.position_ned_m.z += s.velocity_ned_mps[2] * exposure_s;
+  }
+  renderer.render(t, pose, frame_seed, frames->buffer(), blur ? &end_pose : nullptr);
+}
+
+// The nearest object within range whose projection overlaps the ROI
+// (index -1 when none).
+struct NearestObject {
+  int index = -1;
+  double distance_m = 0.0;
+};
+
+NearestObject nearest_in_roi(const WorldRenderer& renderer, const World& world, const WorldRenderer::CameraPose& pose,
+                             double t, const PixelRect& roi, double range_m) {
+  NearestObject nearest;
+  nearest.distance_m = range_m;
+  for (std::size_t i = 0; i < world.objects.size(); ++i) {
+    const double d = distance_to_object_m(world.objects[i], t, pose.position_ned_m);
+    if (d > nearest.distance_m || !object_in_roi(renderer, pose, world.objects[i], t, roi)) continue;
+    nearest.index = int(i);
+    nearest.distance_m = d;
+  }
+  return nearest;
+}
+
+void log_navigation(double t, const NavigatorOutput& nav, std::uint32_t events, const AvoidanceNavigator& navigator,
+                    NavPhase* last_phase, EventLog* log) {
+  if (events & kNavEventEpisodeStart)
+    log->add(t, "maneuver lateral=%s vertical=%s range_estimate_m=%.2f", to_string(nav.lateral),
+             to_string(nav.vertical), nav.range_estimate_m);
+  if (events & kNavEventHover) log->add(t, "hover (obstacle very close or no free zone)");
+  if (events & kNavEventBackward) log->add(t, "backward maneuver");
+  if (events & kNavEventEpisodeEnd) log->add(t, "episode end: return to path planned");
+  if (events & kNavEventWaypoint) log->add(t, "waypoint reached (%zu of %zu in the list)",
+                                           navigator.path().active_index(), navigator.path().waypoints().size());
+  if (nav.phase != *last_phase && (nav.phase == NavPhase::kStaleHold)) log->add(t, "stale perception: hold");
+  *last_phase = nav.phase;
+}
+
+FlightSample flight_sample(double t, const QuadrotorState& s, NavPhase phase, bool flag, const NearestObject& nearest,
+                           const ExpansionResult& r) {
+  FlightSample sample;
+  sample.t_s = t;
+  for (int k = 0; k < 3; ++k) {
+    sample.position_ned_m[k] = s.position_ned_m[k];
+    sample.velocity_ned_mps[k] = s.velocity_ned_mps[k];
+  }
+  sample.roll_rad = s.roll_rad;
+  sample.pitch_rad = s.pitch_rad;
+  sample.yaw_rad = s.yaw_rad;
+  sample.phase = phase;
+  sample.obstacle = flag;
+  sample.nearest_object = nearest.index;
+  sample.nearest_distance_m = nearest.index >= 0 ? nearest.distance_m : -1.0;
+  sample.keypoints = r.keypoints;
+  sample.kept = r.kept;
+  sample.ttc_s = r.ttc_s;
+  sample.margin = r.margin;
+  sample.ratio_c = r.ratio_c;
+  sample.relative_ratio_c = r.relative_ratio_c;
+  sample.trigger = r.trigger;
+  return sample;
+}
+
+// The vehicle flies the period under the setpoint just sent; true when it
+// hit an object (every object it hit in that step is marked and logged).
+bool fly_period(const World& world, const WorldVec& half_body, const TickTiming& timing, QuadrotorModel* model,
+                FlightResult* result, EventLog* log) {
+  bool hit = false;
+  for (int k = 0; k < timing.steps_per_tick && !hit; ++k) {
+    model->step(timing.step_s);
+    const QuadrotorState& s = model->state();
+    const WorldVec centre{s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]};
+    for (std::size_t i = 0; i < world.objects.size(); ++i) {
+      if (!body_intersects(world.objects[i], s.t_s, centre, half_body)) continue;
+      result->obstacles[i].hit = true;
+      hit = true;
+      log->add(s.t_s, "collision object=%zu class=%s", i, to_string(world.objects[i].obstacle_class));
+    }
+  }
+  return hit;
+}
+
+void collect_task_times(const fw::Scheduler& scheduler, FlightResult* result) {
+  for (std::size_t i = 0; i < scheduler.task_count(); ++i) {
+    FlightResult::TaskTimes times;
+    times.name = scheduler.task(i).name;
+    times.budget_us = scheduler.task(i).budget_us;
+    times.stats = scheduler.task_stats(i);
+    result->tasks.push_back(times);
+  }
+}
+
+// The closed loop, one tick at a time: render, tick the app, score its
+// flag against the truth, log, fly the period.
+struct FlightLoop {
+  const Scenario& scenario;
+  const FlightOptions& options;
+  const World& world;
+  const WorldRenderer& renderer;
+  QuadrotorModel& model;
+  PrerenderedFrames& frames;
+  hal::SteppedClock& schedule_clock;
+  FlightSink& sink;
+  fw::DetectionApp& app;
+  EventLog& log;
+  FlightResult* result;
+  TickTiming timing;
+  WorldVec half_body;
+  std::uint64_t seed = 0;
+  bool was_obstacle = false;
+  NavPhase last_phase = NavPhase::kIdle;
+
+  bool run_tick(int tick);  // false when the flight has ended
+  void score_flag(double t, bool flag, const NearestObject& nearest, const ExpansionResult& r);
+};
+
+// Truth: credit a flag to the nearest object in the ROI.
+void FlightLoop::score_flag(double t, bool flag, const NearestObject& nearest, const ExpansionResult& r) {
+  if (nearest.index >= 0) {
+    ObstacleOutcome& o = result->obstacles[std::size_t(nearest.index)];
+    o.encountered = true;
+    if (flag && !o.detected) {
+      o.detected = true;
+      o.detection_distance_m = nearest.distance_m;
+      o.detection_t_s = t;
+      log.add(t, "detection object=%d class=%s%s true_distance_m=%.2f ttc_s=%.2f", nearest.index,
+              to_string(o.obstacle_class), o.untextured ? " untextured" : "", nearest.distance_m, r.ttc_s);
+    }
+  } else if (flag) {
+    ++result->false_alarm_frames;
+    if (!was_obstacle) log.add(t, "false_alarm (no object in the ROI within %.1f m)", options.detection_range_m);
+  }
+  was_obstacle = flag;
+}
+
+bool FlightLoop::run_tick(int tick) {
+  const double t = tick * timing.period_s;
+  schedule_clock.set_us(std::int64_t(tick) * timing.period_us);
+  const WorldRenderer::CameraPose pose = camera_pose(model.state());
+  const double w0 = wall_s();
+  render_frame(renderer, world, model.state(), t, pose, mix_seed(seed, std::uint64_t(tick)), &frames);
+  const double w1 = wall_s();
+  sink.events = 0;
+  app.tick();
+  const double w2 = wall_s();
+  result->render_wall_s += w1 - w0;
+  result->app_wall_s += w2 - w1;
+  ++result->frames;
+
+  const ExpansionResult& r = app.detector().last();
+  // The module's Obs this tick: the detector's flag or the navigator's early warning.
+  const bool flag = r.frame_index == std::int64_t(tick) + 1 && (r.obstacle || sink.last.obstacle_seen);
+  if (flag) ++result->obstacle_frames;
+  const NearestObject nearest = nearest_in_roi(renderer, world, pose, t, r.roi, options.detection_range_m);
+  score_flag(t, flag, nearest, r);
+
+  const NavigatorOutput& nav = sink.last;
+  log_navigation(t, nav, sink.events, app.navigator(), &last_phase, &log);
+  if (options.keep_samples) result->samples.push_back(flight_sample(t, model.state(), nav.phase, flag, nearest, r));
+  result->duration_s = t;
+  if (app.navigator().complete()) {
+    result->end = scenario.kind == ScenarioKind::kHover ? FlightEnd::kHoverHeld : FlightEnd::kGoalReached;
+    log.add(t, "%s", scenario.kind == ScenarioKind::kHover ? "hover held" : "goal reached");
+    return false;
+  }
+  if (fly_period(world, half_body, timing, &model, result, &log)) {
+    result->end = FlightEnd::kCollision;
+    return false;
+  }
+  if (tick + 1 == timing.max_ticks) log.add(t, "timeout after %.1f s", scenario.max_duration_s);
+  return true;
+}
+
 }  // namespace
 
 const char* to_string(FlightEnd end) {
@@ -166,13 +397,7 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
   }
 
   QuadrotorModel model(options.vehicle);
-  QuadrotorState initial;
-  initial.position_ned_m[0] = scenario.start_ned.x_m;
-  initial.position_ned_m[1] = scenario.start_ned.y_m;
-  initial.position_ned_m[2] = scenario.start_ned.z_m;
-  initial.yaw_rad = scenario.start_yaw_deg * kPi / 180.0;
-  model.reset(initial);
-
+  model.reset(initial_state(scenario));
   ModelVehicle vehicle(model);
   hal::sim::SimAutopilot autopilot(vehicle);
   PrerenderedFrames frames(scenario.camera.width_px, scenario.camera.height_px);
@@ -186,165 +411,24 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
     *error = std::string("start-up failed: ") + app.error();
     return false;
   }
-  bool loaded = false;
-  if (scenario.kind == ScenarioKind::kHover) {
-    loaded = app.load_hover(scenario.waypoints_ned.back(), scenario.hold_duration_s);
-  } else {
-    loaded = app.load_path(scenario.start_ned, scenario.waypoints_ned.data(), int(scenario.waypoints_ned.size()));
-  }
-  if (!loaded) {
+  if (!load_mission(scenario, &app)) {
     *error = "the app refused the mission";
     return false;
   }
 
   EventLog log(&result->events, options.event_log);
-  const std::size_t object_count = world.objects.size();
-  result->obstacles.resize(object_count);
-  for (std::size_t i = 0; i < object_count; ++i) {
-    ObstacleOutcome& o = result->obstacles[i];
-    o.object_index = int(i);
-    o.obstacle_class = world.objects[i].obstacle_class;
-    o.untextured = world.objects[i].untextured;
-    o.test_obstacle = is_test_obstacle(scenario, i);
-  }
+  prepare_outcomes(scenario, world, result);
   const WorldVec half_body{options.vehicle.body_length_m / 2.0, options.vehicle.body_width_m / 2.0,
                            options.vehicle.body_height_m / 2.0};
-  const double period_s = 1.0 / scenario.camera.fps_hz;
-  const auto period_us = static_cast<std::int64_t>(std::llround(1e6 * period_s));
-  const auto steps_per_tick = std::max(1, int(std::lround(period_s / options.vehicle.step_s)));
-  const double step_s = period_s / steps_per_tick;
-  const int max_ticks = int(std::ceil(scenario.max_duration_s / period_s));
-  const std::uint64_t seed = world.seed;
-  bool was_obstacle = false;
-  NavPhase last_phase = NavPhase::kIdle;
-
-  for (int tick = 0; tick < max_ticks; ++tick) {
-    const double t = tick * period_s;
-    schedule_clock.set_us(std::int64_t(tick) * period_us);
-    const WorldRenderer::CameraPose pose = camera_pose(model.state());
-    const double w0 = wall_s();
-    WorldRenderer::CameraPose end_pose = pose;
-    const bool blur = world.environment.motion_blur_samples > 1;
-    if (blur) {  // the pose at the end of the exposure, at the current velocity
-      const QuadrotorState& s = model.state();
-      const double exposure_s = world.environment.exposure_s;
-      end_pose.position_ned_m.x += s.velocity_ned_mps[0] * exposure_s;
-      end_pose.position_ned_m.y += s.velocity_ned_mps[1] * exposure_s;
-      end_pose.position_ned_m.z += s.velocity_ned_mps[2] * exposure_s;
-    }
-    renderer.render(t, pose, mix_seed(seed, std::uint64_t(tick)), frames.buffer(), blur ? &end_pose : nullptr);
-    const double w1 = wall_s();
-    sink.events = 0;
-    app.tick();
-    const double w2 = wall_s();
-    result->render_wall_s += w1 - w0;
-    result->app_wall_s += w2 - w1;
-    ++result->frames;
-
-    // Truth: credit a flag to the nearest object in the ROI.
-    const ExpansionResult& r = app.detector().last();
-    // The module's Obs this tick: the detector's flag or the navigator's early warning.
-    const bool flag = r.frame_index == std::int64_t(tick) + 1 && (r.obstacle || sink.last.obstacle_seen);
-    if (flag) ++result->obstacle_frames;
-    int nearest = -1;
-    double nearest_m = options.detection_range_m;
-    for (std::size_t i = 0; i < object_count; ++i) {
-      const double d = distance_to_object_m(world.objects[i], t, pose.position_ned_m);
-      if (d > nearest_m || !object_in_roi(renderer, pose, world.objects[i], t, r.roi)) continue;
-      nearest = int(i);
-      nearest_m = d;
-    }
-    if (nearest >= 0) {
-      ObstacleOutcome& o = result->obstacles[std::size_t(nearest)];
-      o.encountered = true;
-      if (flag && !o.detected) {
-        o.detected = true;
-        o.detection_distance_m = nearest_m;
-        o.detection_t_s = t;
-        log.add(t, "detection object=%d class=%s%s true_distance_m=%.2f ttc_s=%.2f", nearest,
-                to_string(o.obstacle_class), o.untextured ? " untextured" : "", nearest_m, r.ttc_s);
-      }
-    } else if (flag) {
-      ++result->false_alarm_frames;
-      if (!was_obstacle) log.add(t, "false_alarm (no object in the ROI within %.1f m)", options.detection_range_m);
-    }
-    was_obstacle = flag;
-
-    const NavigatorOutput& nav = sink.last;
-    if (sink.events & kNavEventEpisodeStart)
-      log.add(t, "maneuver lateral=%s vertical=%s range_estimate_m=%.2f", to_string(nav.lateral),
-              to_string(nav.vertical), nav.range_estimate_m);
-    if (sink.events & kNavEventHover) log.add(t, "hover (obstacle very close or no free zone)");
-    if (sink.events & kNavEventBackward) log.add(t, "backward maneuver");
-    if (sink.events & kNavEventEpisodeEnd) log.add(t, "episode end: return to path planned");
-    if (sink.events & kNavEventWaypoint) log.add(t, "waypoint reached (%zu of %zu in the list)",
-                                                 app.navigator().path().active_index(),
-                                                 app.navigator().path().waypoints().size());
-    if (nav.phase != last_phase && (nav.phase == NavPhase::kStaleHold)) log.add(t, "stale perception: hold");
-    last_phase = nav.phase;
-
-    if (options.keep_samples) {
-      FlightSample sample;
-      const QuadrotorState& s = model.state();
-      sample.t_s = t;
-      for (int k = 0; k < 3; ++k) {
-        sample.position_ned_m[k] = s.position_ned_m[k];
-        sample.velocity_ned_mps[k] = s.velocity_ned_mps[k];
-      }
-      sample.roll_rad = s.roll_rad;
-      sample.pitch_rad = s.pitch_rad;
-      sample.yaw_rad = s.yaw_rad;
-      sample.phase = nav.phase;
-      sample.obstacle = flag;
-      sample.nearest_object = nearest;
-      sample.nearest_distance_m = nearest >= 0 ? nearest_m : -1.0;
-      sample.keypoints = r.keypoints;
-      sample.kept = r.kept;
-      sample.ttc_s = r.ttc_s;
-      sample.margin = r.margin;
-      sample.ratio_c = r.ratio_c;
-      sample.relative_ratio_c = r.relative_ratio_c;
-      sample.trigger = r.trigger;
-      result->samples.push_back(sample);
-    }
-    result->duration_s = t;
-    if (app.navigator().complete()) {
-      result->end = scenario.kind == ScenarioKind::kHover ? FlightEnd::kHoverHeld : FlightEnd::kGoalReached;
-      log.add(t, "%s", scenario.kind == ScenarioKind::kHover ? "hover held" : "goal reached");
-      break;
-    }
-
-    // The vehicle flies the period under the setpoint just sent.
-    bool hit = false;
-    for (int k = 0; k < steps_per_tick && !hit; ++k) {
-      model.step(step_s);
-      const QuadrotorState& s = model.state();
-      const WorldVec centre{s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]};
-      for (std::size_t i = 0; i < object_count; ++i) {
-        if (!body_intersects(world.objects[i], s.t_s, centre, half_body)) continue;
-        result->obstacles[i].hit = true;
-        hit = true;
-        log.add(s.t_s, "collision object=%zu class=%s", i, to_string(world.objects[i].obstacle_class));
-      }
-    }
-    if (hit) {
-      result->end = FlightEnd::kCollision;
-      break;
-    }
-    if (tick + 1 == max_ticks) log.add(t, "timeout after %.1f s", scenario.max_duration_s);
-  }
+  FlightLoop loop{scenario, options, world, renderer, model, frames, schedule_clock, sink, app, log, result,
+                  tick_timing(scenario, options), half_body, world.seed};
+  for (int tick = 0; tick < loop.timing.max_ticks; ++tick)
+    if (!loop.run_tick(tick)) break;
   frames.finish();
   result->success = result->end == FlightEnd::kGoalReached || result->end == FlightEnd::kHoverHeld;
   result->app_counters = app.counters();
   result->nav_counters = app.navigator().counters();
-  const fw::Scheduler& scheduler = app.scheduler();
-  for (std::size_t i = 0; i < scheduler.task_count(); ++i) {
-    FlightResult::TaskTimes times;
-    times.name = scheduler.task(i).name;
-    times.budget_us = scheduler.task(i).budget_us;
-    times.stats = scheduler.task_stats(i);
-    result->tasks.push_back(times);
-  }
+  collect_task_times(app.scheduler(), result);
   return true;
 }
 
