@@ -233,34 +233,12 @@ void ExpansionDetector::describe_roi(const GreyImageView& roi_view, FeatureFrame
   }
 }
 
-const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, double t_s, std::int64_t frame_index) {
-  if (!ready_ || !frame.valid() || frame.width_px != width_px_ || frame.height_px != height_px_ ||
-      !std::isfinite(t_s)) {
-    // A refused frame changes nothing, the obstacle flag included: an
-    // obstacle being held stays held (the safe side), and the decision
-    // layer's staleness check covers a run of refused frames.
-    ++bad_frames_;
-    result_.frame_index = frame_index;
-    result_.skip = ExpansionSkip::kBadFrame;
-    return result_;
-  }
-  result_.frame_index = frame_index;
-  result_.t_s = t_s;
-  result_.roi = roi_;
-  result_.state = result_.obstacle = result_.hover = result_.held = false;
-  const GreyImageView roi_view = frame.crop(roi_.x, roi_.y, roi_.width, roi_.height);
-  const bool paper = paper_mode(config_);
-
-  // Line 8: describe the current frame once, into the ring's next slot.
-  FeatureFrame* current = &ring_[ring_head_];
-  // In seconds mode the slot being overwritten may be the only one old enough; fine, it is older still.
-  FeatureFrame* reference = config_.interval_s > 0.0 ? select_reference(t_s) : nullptr;
-  if (reference == current) reference = nullptr;
-  describe_roi(roi_view, current);
-  current->t_s = t_s;
-  current->frame_index = frame_index;
-  if (current->truncated) ++truncated_frames_;
-
+// Lines 9-14 for this frame: the pairs measured (paper mode: the previous
+// frame described again; interval_s: one reference; otherwise the ladder).
+// The best pair is left in result_; returns how many were measured.
+int ExpansionDetector::evaluate_pairs(bool paper, const FeatureFrame* reference, const FeatureFrame& current_frame,
+                                      double t_s, std::int64_t frame_index) {
+  const FeatureFrame* current = &current_frame;
   int evaluated = 0;
   if (paper) {
     if (ring_count_ >= 1) {
@@ -300,16 +278,10 @@ const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, do
       if (exhausted) break;
     }
   }
-  result_.intervals_evaluated = evaluated;
-  if (evaluated == 0) {
-    result_.frame_index = frame_index;
-    result_.keypoints = current->count;
-    result_.skip = ExpansionSkip::kWarmingUp;
-    result_.reference_frame_index = -1;
-    result_.matches = result_.growing = result_.kept = 0;
-    result_.state = false;
-  }
+  return evaluated;
+}
 
+void ExpansionDetector::apply_hysteresis_and_hold(double t_s) {
   // Hysteresis to raise the flag, a hold of release_frames nominal periods
   // (in time, half a period of slack) to drop it: at a uniform rate the
   // release_frames frames after the last confirmed one.
@@ -331,6 +303,49 @@ const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, do
     }
     result_.hover = false;
   }
+
+}
+
+const ExpansionResult& ExpansionDetector::process(const GreyImageView& frame, double t_s, std::int64_t frame_index) {
+  if (!ready_ || !frame.valid() || frame.width_px != width_px_ || frame.height_px != height_px_ ||
+      !std::isfinite(t_s)) {
+    // A refused frame changes nothing, the obstacle flag included: an
+    // obstacle being held stays held (the safe side), and the decision
+    // layer's staleness check covers a run of refused frames.
+    ++bad_frames_;
+    result_.frame_index = frame_index;
+    result_.skip = ExpansionSkip::kBadFrame;
+    return result_;
+  }
+  result_.frame_index = frame_index;
+  result_.t_s = t_s;
+  result_.roi = roi_;
+  result_.state = result_.obstacle = result_.hover = result_.held = false;
+  const GreyImageView roi_view = frame.crop(roi_.x, roi_.y, roi_.width, roi_.height);
+  const bool paper = paper_mode(config_);
+
+  // Line 8: describe the current frame once, into the ring's next slot.
+  FeatureFrame* current = &ring_[ring_head_];
+  // In seconds mode the slot being overwritten may be the only one old enough; fine, it is older still.
+  FeatureFrame* reference = config_.interval_s > 0.0 ? select_reference(t_s) : nullptr;
+  if (reference == current) reference = nullptr;
+  describe_roi(roi_view, current);
+  current->t_s = t_s;
+  current->frame_index = frame_index;
+  if (current->truncated) ++truncated_frames_;
+
+  const int evaluated = evaluate_pairs(paper, reference, *current, t_s, frame_index);
+  result_.intervals_evaluated = evaluated;
+  if (evaluated == 0) {
+    result_.frame_index = frame_index;
+    result_.keypoints = current->count;
+    result_.skip = ExpansionSkip::kWarmingUp;
+    result_.reference_frame_index = -1;
+    result_.matches = result_.growing = result_.kept = 0;
+    result_.state = false;
+  }
+
+  apply_hysteresis_and_hold(t_s);
 
   if (paper) {  // keep this frame's pixels to describe again next step
     for (int y = 0; y < roi_.height; ++y) std::memcpy(paper_previous_roi_.row(y), roi_view.row(y), std::size_t(roi_.width));

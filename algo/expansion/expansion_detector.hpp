@@ -66,6 +66,9 @@ class ExpansionDetector {
   // Keeps the better of result_ and trial_ in result_.
   void keep_better_trial();
   bool update_hysteresis(bool state, double t_s);
+  int evaluate_pairs(bool paper, const FeatureFrame* reference, const FeatureFrame& current, double t_s,
+                     std::int64_t frame_index);
+  void apply_hysteresis_and_hold(double t_s);
   // Describes the ROI, reduced first when it is wider than max_describe_width_px.
   void describe_roi(const GreyImageView& roi_view, FeatureFrame* out);
 

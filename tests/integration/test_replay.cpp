@@ -172,7 +172,8 @@ TEST_CASE("replay: frames removed from an approach are counted, and the pair acr
   const int c_frame = csv.column("frame"), c_t = csv.column("t_s"), c_ref = csv.column("reference_frame"),
             c_dt = csv.column("interval_s"), c_ttc = csv.column("ttc_s"), c_skip = csv.column("skip"),
             c_dropped = csv.column("dropped_frames");
-  REQUIRE(c_dropped == static_cast<int>(csv.header.size()) - 1);  // appended after the existing columns
+  // Appended after the columns that existed before it (label was the last one).
+  REQUIRE(c_dropped == csv.column("label") + 1);
   REQUIRE(c_frame >= 0);
   REQUIRE(c_ttc >= 0);
   bool found = false;
