@@ -98,6 +98,7 @@ RecordingWriter::~RecordingWriter() { close(nullptr); }
 bool RecordingWriter::open(const char* dir, bool with_truth, std::string* error) {
   close(nullptr);
   frames_written_ = 0;
+  frames_skipped_ = 0;
   dir_ = dir;
   while (dir_.size() > 1 && dir_.back() == '/') dir_.pop_back();
   if (dir_.empty()) return fail(error, "empty recording folder name");
@@ -117,7 +118,7 @@ bool RecordingWriter::add_frame(const GreyImageView& image, double t_s, int labe
                                 std::string* error) {
   if (timestamps_ == nullptr) return fail(error, "recording writer is not open");
   if ((truth_ != nullptr) != (truth != nullptr)) return fail(error, "truth row given iff opened with truth");
-  const int number = frames_written_ + 1;
+  const int number = frames_written_ + frames_skipped_ + 1;
   const std::string path = dir_ + "/frame_" + std::to_string(number) + ".pgm";
   const hal::sim::PgmError status = hal::sim::write_pgm(path.c_str(), image);
   if (status != hal::sim::PgmError::kOk) return fail(error, path + ": " + to_string(status));
@@ -128,7 +129,7 @@ bool RecordingWriter::add_frame(const GreyImageView& image, double t_s, int labe
     if (!format_truth_row(*truth, row, static_cast<int>(sizeof row))) return fail(error, "truth row too long");
     std::fprintf(truth_, "%s\n", row);
   }
-  frames_written_ = number;
+  ++frames_written_;
   return true;
 }
 

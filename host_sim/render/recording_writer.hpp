@@ -35,7 +35,8 @@ class RecordingWriter {
   // frames of a longer earlier clip cannot remain; nothing else is touched.
   bool open(const char* dir, bool with_truth, std::string* error);
 
-  // Appends frame number frames_written() + 1. truth is needed iff opened with_truth.
+  // Appends the next frame number (frames_written() + 1 when no frames were
+  // skipped). truth is needed iff opened with_truth.
   bool add_frame(const GreyImageView& image, double t_s, int label, const FrameTruth* truth, std::string* error);
 
   // Writes a small text file beside the frames (e.g. scene.txt).
@@ -45,6 +46,10 @@ class RecordingWriter {
   bool close(std::string* error);
 
   int frames_written() const { return frames_written_; }
+  // Leaves `count` frame numbers out: the next frame written is numbered
+  // that much higher, as a recording with dropped frames is
+  // (docs/data-formats.md, "Dropped frames").
+  void skip_frames(int count) { frames_skipped_ += count > 0 ? count : 0; }
 
  private:
   std::string dir_;
@@ -52,6 +57,7 @@ class RecordingWriter {
   std::FILE* labels_ = nullptr;
   std::FILE* truth_ = nullptr;
   int frames_written_ = 0;
+  int frames_skipped_ = 0;
 };
 
 // Renders the whole clip of `spec` into `out_dir` (timestamps t_s, labels and
