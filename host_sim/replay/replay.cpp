@@ -28,6 +28,7 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
   config.detector = options.detector;
   config.camera_rate_hz = options.frame_rate_hz;
   config.tick_budget_us = options.tick_budget_us;
+  config.motion_enabled = options.motion_enabled;
   if (camera.has_timestamps() && camera.frame_count() > 1) {
     // The nominal rate is that of the median step: frames lost in the
     // recording (long steps) do not slow it down as a mean over the span would.

@@ -22,6 +22,10 @@ struct ReplayOptions {
   // 0 replays the flight rule of one camera period per tick.
   std::int64_t tick_budget_us = 10'000'000;
   ExpansionDetectorConfig detector{};
+  // The moving-obstacle tasks (motion, track; AppConfig::motion_enabled).
+  // Off, their rows stay in the timetable and do nothing; the frontal
+  // detector's result (detections.csv) does not depend on them.
+  bool motion_enabled = true;
   std::FILE* report = stdout;   // memory map, budget report, summary; nullptr for none
 };
 
