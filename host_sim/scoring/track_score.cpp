@@ -1,6 +1,8 @@
 // See track_score.hpp.
 #include "host_sim/scoring/track_score.hpp"
 
+#include "host_sim/scoring/csv_fields.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -24,42 +26,6 @@ bool fail(std::string* error, const std::string& why) {
   return false;
 }
 
-std::string trim(const std::string& text) {
-  std::size_t begin = 0;
-  std::size_t end = text.size();
-  while (begin < end && std::isspace(static_cast<unsigned char>(text[begin])) != 0) ++begin;
-  while (end > begin && std::isspace(static_cast<unsigned char>(text[end - 1])) != 0) --end;
-  return text.substr(begin, end - begin);
-}
-
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
-}
-
-bool parse_number(const std::string& text, double* out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(value)) return false;
-  *out = value;
-  return true;
-}
-
-bool parse_integer(const std::string& text, int* out) {
-  double value = 0.0;
-  if (!parse_number(text, &value) || value != std::floor(value) || std::fabs(value) > INT_MAX) return false;
-  *out = static_cast<int>(value);
-  return true;
-}
-
 bool is_live_state(std::string state) {
   for (char& c : state) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return state.find("tent") == std::string::npos && state.find("delet") == std::string::npos;
@@ -70,15 +36,8 @@ bool is_live_state(std::string state) {
 bool read_boxes(const std::string& path, const char* id_column, bool id_required, bool filter_state,
                 std::vector<ScoredBox>* out, bool* has_id, std::string* error) {
   out->clear();
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return fail(error, "cannot open " + path + ": " + std::strerror(errno));
   std::string text;
-  char buffer[65536];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof buffer, file)) > 0) text.append(buffer, got);
-  const bool read_ok = std::ferror(file) == 0;
-  std::fclose(file);
-  if (!read_ok) return fail(error, "cannot read " + path);
+  if (!read_text_file(path, &text, error)) return false;
 
   std::vector<std::string> header;
   int column_frame = -1, column_x = -1, column_y = -1, column_w = -1, column_h = -1, column_id = -1, column_state = -1;
@@ -92,9 +51,9 @@ bool read_boxes(const std::string& path, const char* id_column, bool id_required
     start = end + 1;
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (trim(line).empty()) continue;  // blank lines, as csv.DictReader
+    if (trim_field(line).empty()) continue;  // blank lines, as csv.DictReader
     const std::string where = path + ":" + std::to_string(line_number) + ": ";
-    std::vector<std::string> fields = split_fields(line);
+    std::vector<std::string> fields = split_csv_fields(line);
     if (header.empty()) {
       header = fields;
       for (std::size_t i = 0; i < header.size(); ++i) {
@@ -121,20 +80,20 @@ bool read_boxes(const std::string& path, const char* id_column, bool id_required
     if (filter_state && column_state >= 0 && !is_live_state(fields[static_cast<std::size_t>(column_state)])) continue;
     ScoredBox box;
     const auto field = [&](int column) { return fields[static_cast<std::size_t>(column)]; };
-    if (!parse_integer(field(column_frame), &box.frame)) {
+    if (!parse_whole_number(field(column_frame), &box.frame)) {
       return fail(error, where + "frame '" + field(column_frame) + "' is not an integer");
     }
     const int number_columns[4] = {column_x, column_y, column_w, column_h};
     double* number_fields[4] = {&box.x_px, &box.y_px, &box.w_px, &box.h_px};
     for (int i = 0; i < 4; ++i) {
-      if (!parse_number(field(number_columns[i]), number_fields[i])) {
+      if (!parse_finite_number(field(number_columns[i]), number_fields[i])) {
         return fail(error, where + header[static_cast<std::size_t>(number_columns[i])] + " '" +
                                field(number_columns[i]) + "' is not a finite number");
       }
     }
     if (box.w_px < 0.0 || box.h_px < 0.0) return fail(error, where + "negative box size");
     if (column_id >= 0) {
-      if (!parse_integer(field(column_id), &box.id)) {
+      if (!parse_whole_number(field(column_id), &box.id)) {
         return fail(error, where + std::string(id_column) + " '" + field(column_id) + "' is not an integer");
       }
       if (!seen_ids.insert({box.frame, box.id}).second) {

@@ -1,0 +1,109 @@
+#include "host_sim/scoring/csv_fields.hpp"
+
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace loom::host {
+
+namespace {
+bool fail(std::string* error, const std::string& why) {
+  if (error != nullptr) *error = why;
+  return false;
+}
+}  // namespace
+
+std::string trim_field(const std::string& text) {
+  std::size_t begin = 0;
+  std::size_t end = text.size();
+  while (begin < end && std::isspace(static_cast<unsigned char>(text[begin])) != 0) ++begin;
+  while (end > begin && std::isspace(static_cast<unsigned char>(text[end - 1])) != 0) --end;
+  return text.substr(begin, end - begin);
+}
+
+std::vector<std::string> split_csv_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(trim_field(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+bool parse_finite_number(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(value)) return false;
+  *out = value;
+  return true;
+}
+
+bool parse_whole_number(const std::string& text, int* out) {
+  double value = 0.0;
+  if (!parse_finite_number(text, &value) || value != std::floor(value) || std::fabs(value) > INT_MAX) return false;
+  *out = static_cast<int>(value);
+  return true;
+}
+
+bool read_text_file(const std::string& path, std::string* text, std::string* error) {
+  text->clear();
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return fail(error, "cannot open " + path + ": " + std::strerror(errno));
+  char buffer[65536];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, file)) > 0) text->append(buffer, got);
+  const bool read_ok = std::ferror(file) == 0;
+  std::fclose(file);
+  return read_ok || fail(error, "cannot read " + path);
+}
+
+bool read_named_columns(const std::string& path, const std::vector<std::string>& names,
+                        std::vector<std::vector<double>>* rows, std::string* error) {
+  rows->clear();
+  std::string text;
+  if (!read_text_file(path, &text, error)) return false;
+  std::vector<std::string> header;
+  std::vector<std::size_t> columns(names.size(), 0);
+  int line_number = 0;
+  for (std::size_t start = 0; start < text.size();) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = trim_field(text.substr(start, end - start));
+    start = end + 1;
+    ++line_number;
+    if (line.empty()) continue;
+    const std::string where = path + ":" + std::to_string(line_number) + ": ";
+    const std::vector<std::string> fields = split_csv_fields(line);
+    if (header.empty()) {
+      header = fields;
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        std::size_t c = 0;
+        while (c < header.size() && header[c] != names[k]) ++c;
+        if (c == header.size()) return fail(error, where + "header lacks the column '" + names[k] + "'");
+        columns[k] = c;
+      }
+      continue;
+    }
+    if (fields.size() != header.size())
+      return fail(error, where + std::to_string(fields.size()) + " fields, the header has " +
+                             std::to_string(header.size()));
+    std::vector<double> row(names.size(), 0.0);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (!parse_finite_number(fields[columns[k]], &row[k]))
+        return fail(error, where + names[k] + " '" + fields[columns[k]] + "' is not a finite number");
+    }
+    rows->push_back(row);
+  }
+  if (header.empty()) return fail(error, path + ": empty file (no header line)");
+  return true;
+}
+
+}  // namespace loom::host

@@ -1,0 +1,27 @@
+// The host scorers' CSV reading: a whole file as text, comma-separated
+// fields with surrounding spaces trimmed, finite numbers and integers
+// (host_sim/scoring/track_score.cpp, host_sim/scoring/frontal_score.cpp).
+// Host tool: std::string and std::vector.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace loom::host {
+
+std::string trim_field(const std::string& text);
+std::vector<std::string> split_csv_fields(const std::string& line);
+// False for empty text, trailing characters, overflow or a value that is not finite.
+bool parse_finite_number(const std::string& text, double* out);
+// A finite number that is a whole number within int range.
+bool parse_whole_number(const std::string& text, int* out);
+// False with "cannot open/read PATH: reason".
+bool read_text_file(const std::string& path, std::string* text, std::string* error);
+
+// A CSV file with a header line, read by column name: the named columns of
+// every non-blank row as finite numbers (rows[i][k] is names[k] of row i).
+// False with the file and line for a missing column, a row with another
+// field count than the header, or a value that is not a finite number.
+bool read_named_columns(const std::string& path, const std::vector<std::string>& names,
+                        std::vector<std::vector<double>>* rows, std::string* error);
+
+}  // namespace loom::host
