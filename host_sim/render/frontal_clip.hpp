@@ -1,0 +1,126 @@
+// The rendered validation set of the frontal (size-expansion) detector
+// (seed 000, section 3: Algorithm 1, Eq. 5-7; docs/frontal-validation.md):
+// clips drawn from a seed, each a world of host_sim/render/world_scene.hpp
+// seen by the closed-loop renderer (host_sim/render/world_renderer.hpp), with
+// exact truth per frame: whether an obstacle is in the vehicle's path, its
+// true time to contact, and the DroNet label.
+//
+// Clip kinds:
+// - approach: forward flight at 1-5 m/s towards one obstacle in the path
+//   (people-sized panel, box, pillar, tree, wall panel), roadside clutter
+//   1.5-4 m beside the path;
+// - passing: forward flight past roadside objects 1-4 m beside the path,
+//   nothing in it;
+// - non-approach: hover, slow yaw, lateral translation or receding.
+// Every clip: sensor noise, camera shake (pitch and yaw oscillations of a
+// few degrees at 1-3 Hz), bursts of 2-20 dropped frame numbers, 30 Hz or
+// 15 Hz, photo textures when textures_dir holds them, procedural otherwise.
+//
+// "In the path": the object's volume meets the corridor the vehicle sweeps,
+// the points within vehicle_radius_m of the flight line (a round body
+// flying straight; the shake turns the camera, not the path). The true TTC
+// is the distance along the flight direction from the camera to the
+// nearest point of the object inside that corridor, over the speed; it is
+// defined for forward flight only. Every draw comes from SeededRandom
+// (host_sim/render/texture.hpp): a seed gives the same frames bit for bit.
+//
+// Host tool: std::vector and std::string; a clip is drawn once, then
+// rendered frame by frame.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host_sim/render/world_renderer.hpp"
+#include "host_sim/render/world_scene.hpp"
+
+namespace loom::host {
+
+enum class FrontalClipKind : std::uint8_t { kApproach, kPassing, kNonApproach };
+inline constexpr int kFrontalClipKindCount = 3;
+const char* to_string(FrontalClipKind kind);
+
+// How the vehicle moves during a clip.
+enum class ClipMotion : std::uint8_t { kForward, kHover, kYaw, kLateral, kRecede };
+const char* to_string(ClipMotion motion);
+
+struct FrontalSetConfig {
+  int width_px = 320;
+  int height_px = 240;
+  double frame_rate_hz = 30.0;
+  // Share of clips recorded at half the rate (15 Hz for 30).
+  double half_rate_share = 0.25;
+  std::string textures_dir;  // "" = procedural textures only
+  double vehicle_radius_m = 0.3;
+  // The approach clip starts at a true TTC drawn in this range and ends at end_ttc_s.
+  double start_ttc_min_s = 4.0;
+  double start_ttc_max_s = 6.0;
+  double end_ttc_s = 0.25;
+};
+
+// Camera shake: pitch and yaw offsets amplitude sin(2 pi hz t + phase).
+struct CameraShake {
+  double pitch_amplitude_rad = 0.0, pitch_hz = 0.0, pitch_phase_rad = 0.0;
+  double yaw_amplitude_rad = 0.0, yaw_hz = 0.0, yaw_phase_rad = 0.0;
+};
+
+struct FrontalClip {
+  FrontalClipKind kind = FrontalClipKind::kApproach;
+  ClipMotion motion = ClipMotion::kForward;
+  std::uint64_t seed = 1;  // the set's seed
+  int index = 0;           // within its kind
+  World world;
+  int width_px = 320;
+  int height_px = 240;
+  double frame_rate_hz = 30.0;
+  // Captures in the clip, dropped ones included; capture i is at i / rate
+  // and is written as frame_<i+1>.pgm unless dropped[i].
+  int capture_count = 0;
+  std::vector<std::uint8_t> dropped;
+  // Path: the camera at start_ned_m + velocity_ned_mps t, heading yaw0 +
+  // yaw_rate t plus the shake.
+  WorldVec start_ned_m;
+  WorldVec velocity_ned_mps;
+  double yaw0_rad = 0.0;
+  double yaw_rate_radps = 0.0;
+  CameraShake shake;
+  double vehicle_radius_m = 0.3;
+  int target_object = -1;  // approach: the object placed in the path, else -1
+};
+
+// Per-capture truth (truth.csv, docs/frontal-validation.md).
+struct FrontalTruth {
+  int capture = 0;        // 0-based capture index
+  long long frame = 1;    // N of frame_N.pgm = capture + 1
+  double t_s = 0.0;       // capture / rate
+  bool dropped = false;   // never written
+  bool in_path = false;   // an object meets the corridor ahead
+  int object = -1;        // the nearest such object, -1 none
+  double distance_m = -1; // along the flight direction to that object's corridor entry, -1 none
+  double ttc_s = -1;      // distance / speed, -1 none
+  int label = 0;          // 1: in path with ttc_s <= 2 s (DroNet, as docs/synthetic-approach.md)
+};
+
+// Draws clip `index` of `kind` for the set's seed. Deterministic.
+FrontalClip draw_frontal_clip(FrontalClipKind kind, int index, std::uint64_t seed, const FrontalSetConfig& config);
+
+// The smallest x (NED, forward) of the object's volume within radius_m of
+// the line {y = line_y_m, z = line_z_m} parallel to x; false when the
+// object never meets that corridor. Exact for boxes and vertical cylinders.
+bool corridor_entry_x_m(const SceneObject& object, double line_y_m, double line_z_m, double radius_m,
+                        double* entry_x_m);
+
+WorldCameraPose frontal_pose_at(const FrontalClip& clip, double t_s);
+FrontalTruth frontal_truth_at(const FrontalClip& clip, int capture);
+
+// truth.csv header and one row (docs/frontal-validation.md).
+extern const char* const kFrontalTruthCsvHeader;
+std::string frontal_truth_row(const FrontalTruth& truth);
+// The drawn clip as "key = value" lines (scene.txt; nothing parses it).
+std::string describe(const FrontalClip& clip);
+
+// Renders the clip as a recording folder (frame_N.pgm with dropped numbers
+// left out, timestamps.txt, labels.txt, truth.csv, scene.txt). False with a reason.
+bool render_frontal_clip(const FrontalClip& clip, const std::string& dir, std::string* error);
+
+}  // namespace loom::host
