@@ -4,6 +4,7 @@
 //   loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures] [detector options]
 //   loom_sim approach --out DIR [--width --height --fps --speed --start --end --motion ...]
 //   loom_sim bench [--data DIR] [--frames N]
+//   loom_sim frontal-eval --seeds N --seed S --out OUT [--clips-per-kind K] [--width W --height H] [detector options]
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -14,6 +15,7 @@
 #include "host_sim/app/bench.hpp"
 #include "host_sim/app/cli_args.hpp"
 #include "host_sim/app/detector_options.hpp"
+#include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/intruders_command.hpp"
 #include "host_sim/app/motion_eval_command.hpp"
 #include "host_sim/flight/campaign.hpp"
@@ -43,7 +45,10 @@ void usage() {
       "  loom_sim motion-eval --recording DIR --out OUT   score OUT/tracks.csv against DIR/truth.csv\n"
       "  loom_sim campaign --flights N --seed S --out OUT [--jobs J]\n"
       "  loom_sim fly --scenario FILE --out OUT [--seed S] [--textures DIR] [--quiet]\n"
-      "detector options (replay, demo): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
+      "  loom_sim frontal-eval --out OUT [--seeds N (5) --seed S (1) --clips-per-kind K (6) --width PX (320)\n"
+      "                        --height PX --fps HZ (30) --jobs J (2) --keep-frames]   the frontal detector on\n"
+      "                        rendered approach, passing and non-approach clips (docs/frontal-validation.md)\n"
+      "detector options (replay, demo, frontal-eval): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
       "  --interval-s S --ttc-threshold-s S --relative-ttc-threshold-s S (0: off) --ratio R\n"
       "  --area-threshold A --size-threshold S --camera-fov-deg D (diagonal field of view of the camera)\n"
       "data: --data DIR (default %s)\n",
@@ -114,6 +119,8 @@ int main(int argc, char** argv) {
   if (std::strcmp(command, "campaign") == 0) return loom::host::run_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "fly") == 0) return loom::host::run_fly_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "intruders") == 0) return loom::host::run_intruders_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "frontal-eval") == 0)
+    return loom::host::run_frontal_eval_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "motion-eval") == 0) return loom::host::run_motion_eval_command(args);
   if (std::strcmp(command, "bench") == 0) {
     loom::host::BenchOptions options;

@@ -1,0 +1,255 @@
+#include "host_sim/app/frontal_eval_command.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdarg>
+#include <iterator>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "host_sim/app/detector_options.hpp"
+#include "host_sim/replay/replay.hpp"
+
+namespace loom::host {
+
+namespace {
+
+bool fail(std::string* error, const std::string& why) {
+  *error = why;
+  return false;
+}
+
+struct ClipJob {
+  int seed_slot = 0;
+  FrontalClip clip;
+  std::string dir;
+  int frames = 0;  // captures written (not dropped)
+  ClipScore score;
+  std::string error;
+};
+
+std::string clip_name(const FrontalClip& clip) {
+  char name[48];
+  std::snprintf(name, sizeof name, "%s_%02d", to_string(clip.kind), clip.index);
+  return name;
+}
+
+std::vector<ClipJob> plan_jobs(const FrontalEvalOptions& options, long long* frames) {
+  std::vector<ClipJob> jobs;
+  *frames = 0;
+  for (int s = 0; s < options.seeds; ++s) {
+    const int seed = options.first_seed + s;
+    for (int k = 0; k < kFrontalClipKindCount; ++k) {
+      for (int i = 0; i < options.clips_per_kind; ++i) {
+        ClipJob job;
+        job.seed_slot = s;
+        job.clip = draw_frontal_clip(static_cast<FrontalClipKind>(k), i, std::uint64_t(seed), options.set);
+        job.dir = options.out_dir + "/seed_" + std::to_string(seed) + "/" + clip_name(job.clip);
+        for (std::uint8_t d : job.clip.dropped) job.frames += d == 0 ? 1 : 0;
+        *frames += job.frames;
+        jobs.push_back(std::move(job));
+      }
+    }
+  }
+  return jobs;
+}
+
+// Render, replay through the firmware app, score; the frames go unless kept.
+bool run_job(const FrontalEvalOptions& options, ClipJob* job) {
+  if (!render_frontal_clip(job->clip, job->dir, &job->error)) return false;
+  ReplayOptions replay;
+  replay.recording_dir = job->dir;
+  replay.out_dir = job->dir + "/replay";
+  replay.frame_rate_hz = job->clip.frame_rate_hz;
+  replay.write_pictures = false;
+  replay.detector = options.detector;
+  replay.report = nullptr;
+  replay.motion_enabled = options.motion_enabled;
+  ReplaySummary summary;
+  if (!run_replay(replay, &summary, &job->error)) return false;
+  std::vector<FrontalTruthRow> truth;
+  std::vector<FlagRow> flags;
+  if (!read_frontal_truth(job->dir + "/truth.csv", &truth, &job->error) ||
+      !read_detection_flags(replay.out_dir + "/detections.csv", &flags, &job->error) ||
+      !score_frontal_clip(job->clip.kind, truth, flags, options.window, &job->score, &job->error))
+    return false;
+  if (!options.keep_frames) {
+    for (int i = 0; i < job->clip.capture_count; ++i)
+      ::unlink((job->dir + "/frame_" + std::to_string(i + 1) + ".pgm").c_str());
+  }
+  return true;
+}
+
+void run_jobs(const FrontalEvalOptions& options, long long total_frames, std::vector<ClipJob>* jobs) {
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mutex;
+  long long frames_done = 0;
+  std::size_t clips_done = 0;
+  const auto worker = [&]() {
+    for (std::size_t j = next++; j < jobs->size(); j = next++) {
+      ClipJob& job = (*jobs)[j];
+      if (!run_job(options, &job) && job.error.empty()) job.error = "failed";
+      if (!job.error.empty()) job.error = job.dir + ": " + job.error;
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      frames_done += job.frames;
+      ++clips_done;
+      if (options.progress)
+        std::fprintf(stderr, "\rfrontal-eval: %zu/%zu clips, %lld/%lld frames", clips_done, jobs->size(),
+                     frames_done, total_frames);
+    }
+  };
+  const int thread_count = std::max(1, std::min(options.jobs, static_cast<int>(jobs->size())));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < thread_count; ++t) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (options.progress) std::fprintf(stderr, "\n");
+}
+
+bool write_clips_csv(const std::string& path, const std::vector<const ClipJob*>& jobs, std::string* error) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return fail(error, "cannot write " + path);
+  std::fprintf(f, "clip,kind,motion,frame_rate_hz,frames,dropped,start_ttc_s,first_flag_frame,first_flag_ttc_s,"
+                  "outcome,flag_onsets,flagged_frames\n");
+  for (const ClipJob* job : jobs) {
+    const FrontalTruth first = frontal_truth_at(job->clip, 0);
+    std::fprintf(f, "%s,%s,%s,%g,%d,%d,%.3f,%lld,%.3f,%s,%d,%d\n", clip_name(job->clip).c_str(),
+                 to_string(job->clip.kind), to_string(job->clip.motion), job->clip.frame_rate_hz, job->score.frames,
+                 job->clip.capture_count - job->frames, first.ttc_s, job->score.first_flag_frame,
+                 job->score.first_flag_ttc_s, to_string(job->score.outcome), job->score.flag_onsets,
+                 job->score.flagged_frames);
+  }
+  return std::fclose(f) == 0 || fail(error, "cannot write " + path);
+}
+
+void append(std::string* text, const char* format, ...) __attribute__((format(printf, 2, 3)));
+void append(std::string* text, const char* format, ...) {
+  char line[768];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  *text += line;
+}
+
+void append_seed(std::string* text, int seed, const FrontalFigures& f) {
+  append(text,
+         "seed %d approach: %d clips, in_window %d (%.3f) early %d (%.3f) late %d never %d (missed %.3f), "
+         "median true TTC at first flag %.2f s\n",
+         seed, f.approaches, f.in_window, f.in_window_fraction(), f.early, f.early_fraction(), f.late, f.never,
+         f.missed_fraction(), f.median_first_flag_ttc_s);
+  append(text, "seed %d passing: %d clips, %d frames, %d flags, %.3f flags per 1000 frames\n", seed, f.passing_clips,
+         f.passing_frames, f.passing_flags, f.passing_flags_per_1000());
+  append(text, "seed %d nonapproach: %d clips, %d frames, %d flags, %.3f flags per 1000 frames\n", seed,
+         f.nonapproach_clips, f.nonapproach_frames, f.nonapproach_flags, f.nonapproach_flags_per_1000());
+}
+
+std::string report_text(const FrontalEvalOptions& options, const FrontalEvalResult& r) {
+  std::string text;
+  append(&text, "frontal-eval: %d seeds from %d, %d clips per kind, %dx%d at %g Hz (%.0f %% at %g Hz), textures %s\n",
+         options.seeds, options.first_seed, options.clips_per_kind, options.set.width_px, options.set.height_px,
+         options.set.frame_rate_hz, 100.0 * options.set.half_rate_share, 0.5 * options.set.frame_rate_hz,
+         options.set.textures_dir.empty() ? "procedural" : options.set.textures_dir.c_str());
+  append(&text, "window: first flag at a true TTC in [%.2f, %.2f] s; earlier is early, later or never is missed\n",
+         options.window.latest_s, options.window.earliest_s);
+  for (std::size_t s = 0; s < r.per_seed.size(); ++s) append_seed(&text, r.seeds[s], r.per_seed[s]);
+  const FrontalSeedSummary& m = r.summary;
+  append(&text,
+         "mean over %d seeds: in_window %.3f early %.3f missed %.3f, median true TTC at first flag %.2f s, "
+         "passing %.3f and nonapproach %.3f flags per 1000 frames\n",
+         m.seeds, m.in_window, m.early, m.missed, m.median_ttc_s, m.passing_per_1000, m.nonapproach_per_1000);
+  append(&text,
+         "worst seed: in_window %.3f (seed %d), early %.3f (seed %d), missed %.3f (seed %d), passing %.3f per 1000 "
+         "(seed %d), nonapproach %.3f per 1000 (seed %d)\n",
+         m.worst_in_window, m.worst_in_window_seed, m.worst_early, m.worst_early_seed, m.worst_missed,
+         m.worst_missed_seed, m.worst_passing_per_1000, m.worst_passing_seed, m.worst_nonapproach_per_1000,
+         m.worst_nonapproach_seed);
+  append(&text, "frames %lld in %.1f s (%.0f frames/s rendered and replayed, %d jobs)\n", r.frames, r.wall_s,
+         r.wall_s > 0 ? static_cast<double>(r.frames) / r.wall_s : 0.0, options.jobs);
+  text += frontal_eval_line(m) + "\n";
+  return text;
+}
+
+}  // namespace
+
+bool run_frontal_eval(const FrontalEvalOptions& options, FrontalEvalResult* result, std::FILE* report,
+                      std::string* error) {
+  if (options.seeds < 1 || options.clips_per_kind < 1 || options.out_dir.empty())
+    return fail(error, "need --seeds >= 1, --clips-per-kind >= 1 and --out");
+  const auto start = std::chrono::steady_clock::now();
+  *result = FrontalEvalResult{};
+  std::vector<ClipJob> jobs = plan_jobs(options, &result->frames);
+  run_jobs(options, result->frames, &jobs);
+  for (const ClipJob& job : jobs) {
+    if (!job.error.empty()) return fail(error, job.error);
+  }
+  result->clips.assign(static_cast<std::size_t>(options.seeds), {});
+  std::vector<std::vector<const ClipJob*>> by_seed(static_cast<std::size_t>(options.seeds));
+  for (const ClipJob& job : jobs) {
+    result->clips[static_cast<std::size_t>(job.seed_slot)].push_back(job.score);
+    by_seed[static_cast<std::size_t>(job.seed_slot)].push_back(&job);
+  }
+  for (int s = 0; s < options.seeds; ++s) {
+    result->seeds.push_back(options.first_seed + s);
+    result->per_seed.push_back(frontal_figures(result->clips[static_cast<std::size_t>(s)]));
+    const std::string path = options.out_dir + "/seed_" + std::to_string(options.first_seed + s) + "/clips.csv";
+    if (!write_clips_csv(path, by_seed[static_cast<std::size_t>(s)], error)) return false;
+  }
+  result->summary = summarise_seeds(result->per_seed, result->seeds);
+  result->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string text = report_text(options, *result);
+  if (report != nullptr) std::fputs(text.c_str(), report);
+  std::FILE* f = std::fopen((options.out_dir + "/frontal_eval.txt").c_str(), "w");
+  if (f == nullptr) return fail(error, "cannot write " + options.out_dir + "/frontal_eval.txt");
+  std::fputs(text.c_str(), f);
+  return std::fclose(f) == 0;
+}
+
+int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir) {
+  static const char* const kOwn[] = {"--seeds", "--seed",  "--out",  "--clips-per-kind", "--width", "--height",
+                                     "--fps",   "--data",  "--jobs", "--keep-frames",    "--no-progress", "--with-motion"};
+  std::vector<const char*> known(std::begin(kOwn), std::end(kOwn));
+  known.insert(known.end(), kDetectorOptionNames, kDetectorOptionNames + kDetectorOptionCount);
+  known.push_back(nullptr);
+  const std::string unknown = args.first_unknown(known.data());
+  FrontalEvalOptions o;
+  o.out_dir = args.get("--out", "");
+  o.seeds = static_cast<int>(args.get_double("--seeds", o.seeds));
+  o.first_seed = static_cast<int>(args.get_double("--seed", o.first_seed));
+  o.clips_per_kind = static_cast<int>(args.get_double("--clips-per-kind", o.clips_per_kind));
+  o.set.width_px = static_cast<int>(args.get_double("--width", o.set.width_px));
+  o.set.height_px = static_cast<int>(args.get_double("--height", o.set.width_px * 3 / 4));
+  o.set.frame_rate_hz = args.get_double("--fps", o.set.frame_rate_hz);
+  o.jobs = static_cast<int>(args.get_double("--jobs", o.jobs));
+  o.keep_frames = args.has("--keep-frames");
+  o.motion_enabled = args.has("--with-motion");
+  o.progress = !args.has("--no-progress") && ::isatty(2) != 0;
+  const std::string data_dir = args.get("--data", default_data_dir);
+  struct stat info {};
+  const std::string textures = data_dir + "/textures";
+  o.set.textures_dir = !data_dir.empty() && ::stat(textures.c_str(), &info) == 0 ? textures : "";
+  std::string error;
+  if (!unknown.empty()) error = "unknown option " + unknown;
+  else if (o.out_dir.empty()) error = "--out OUT is required";
+  else if (o.seeds < 1 || o.clips_per_kind < 1 || o.jobs < 1 || !(o.set.frame_rate_hz > 0))
+    error = "--seeds, --clips-per-kind, --jobs and --fps need positive values";
+  else if (o.set.width_px < 64 || o.set.height_px < 48 || o.set.width_px > 1280 || o.set.height_px > 960)
+    error = "--width and --height must be within 64x48 .. 1280x960";
+  if (!error.empty() || !detector_config_from_args(args, &o.detector, &error)) {
+    std::fprintf(stderr, "loom_sim frontal-eval: %s\n", error.c_str());
+    return 2;
+  }
+  ::mkdir(o.out_dir.c_str(), 0755);
+  FrontalEvalResult result;
+  if (!run_frontal_eval(o, &result, stdout, &error)) {
+    std::fprintf(stderr, "loom_sim frontal-eval: %s\n", error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace loom::host

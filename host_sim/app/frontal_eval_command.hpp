@@ -1,0 +1,53 @@
+// `loom_sim frontal-eval`: the frontal detector on the rendered validation
+// set (host_sim/render/frontal_clip.hpp, docs/frontal-validation.md). For
+// each seed it renders the clips into OUT/seed_S/<kind>_<ii>/, replays each
+// through the firmware app (host_sim/replay/replay.hpp, the one frame
+// pipeline) with the given detector options, scores its detections.csv
+// against the clip's truth.csv (host_sim/scoring/frontal_score.hpp) and
+// prints the figures per seed, their mean and the worst seed.
+#pragma once
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "algo/expansion/expansion_detector_config.hpp"
+#include "host_sim/app/cli_args.hpp"
+#include "host_sim/render/frontal_clip.hpp"
+#include "host_sim/scoring/frontal_score.hpp"
+
+namespace loom::host {
+
+struct FrontalEvalOptions {
+  int seeds = 5;
+  int first_seed = 1;
+  int clips_per_kind = 6;
+  std::string out_dir;
+  FrontalSetConfig set;
+  ExpansionDetectorConfig detector{};
+  TtcWindow window;
+  int jobs = 2;              // clips replayed at once, each with its own firmware app
+  bool keep_frames = false;  // false: frame_N.pgm removed once the clip is scored (the seed renders them again)
+  bool progress = false;     // a progress line on stderr
+  // The moving-obstacle tasks cost a third of a replay and do not touch the
+  // frontal result; --with-motion runs them (the flight configuration).
+  bool motion_enabled = false;
+};
+
+struct FrontalEvalResult {
+  std::vector<int> seeds;
+  std::vector<std::vector<ClipScore>> clips;  // per seed, in set order (kinds, then index)
+  std::vector<FrontalFigures> per_seed;
+  FrontalSeedSummary summary;
+  long long frames = 0;  // frames replayed
+  double wall_s = 0.0;
+};
+
+// Renders, replays and scores every clip; writes OUT/seed_S/clips.csv and
+// OUT/frontal_eval.txt and prints the report to `report` (nullptr: none).
+// False with a reason when a clip cannot be rendered, replayed or scored.
+bool run_frontal_eval(const FrontalEvalOptions& options, FrontalEvalResult* result, std::FILE* report,
+                      std::string* error);
+
+int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir);
+
+}  // namespace loom::host
