@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdarg>
 #include <iterator>
 #include <chrono>
 #include <cmath>
@@ -126,52 +125,41 @@ bool write_clips_csv(const std::string& path, const std::vector<const ClipJob*>&
   return std::fclose(f) == 0 || fail(error, "cannot write " + path);
 }
 
-void append(std::string* text, const char* format, ...) __attribute__((format(printf, 2, 3)));
-void append(std::string* text, const char* format, ...) {
-  char line[768];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(line, sizeof line, format, args);
-  va_end(args);
-  *text += line;
+void print_seed(std::FILE* out, int seed, const FrontalFigures& f) {
+  std::fprintf(out,
+               "seed %d approach: %d clips, in_window %d (%.3f) early %d (%.3f) late %d never %d (missed %.3f), "
+               "median true TTC at first flag %.2f s\n",
+               seed, f.approaches, f.in_window, f.in_window_fraction(), f.early, f.early_fraction(), f.late, f.never,
+               f.missed_fraction(), f.median_first_flag_ttc_s);
+  std::fprintf(out, "seed %d passing: %d clips, %d frames, %d flags, %.3f flags per 1000 frames\n", seed,
+               f.passing_clips, f.passing_frames, f.passing_flags, f.passing_flags_per_1000());
+  std::fprintf(out, "seed %d nonapproach: %d clips, %d frames, %d flags, %.3f flags per 1000 frames\n", seed,
+               f.nonapproach_clips, f.nonapproach_frames, f.nonapproach_flags, f.nonapproach_flags_per_1000());
 }
 
-void append_seed(std::string* text, int seed, const FrontalFigures& f) {
-  append(text,
-         "seed %d approach: %d clips, in_window %d (%.3f) early %d (%.3f) late %d never %d (missed %.3f), "
-         "median true TTC at first flag %.2f s\n",
-         seed, f.approaches, f.in_window, f.in_window_fraction(), f.early, f.early_fraction(), f.late, f.never,
-         f.missed_fraction(), f.median_first_flag_ttc_s);
-  append(text, "seed %d passing: %d clips, %d frames, %d flags, %.3f flags per 1000 frames\n", seed, f.passing_clips,
-         f.passing_frames, f.passing_flags, f.passing_flags_per_1000());
-  append(text, "seed %d nonapproach: %d clips, %d frames, %d flags, %.3f flags per 1000 frames\n", seed,
-         f.nonapproach_clips, f.nonapproach_frames, f.nonapproach_flags, f.nonapproach_flags_per_1000());
-}
-
-std::string report_text(const FrontalEvalOptions& options, const FrontalEvalResult& r) {
-  std::string text;
-  append(&text, "frontal-eval: %d seeds from %d, %d clips per kind, %dx%d at %g Hz (%.0f %% at %g Hz), textures %s\n",
-         options.seeds, options.first_seed, options.clips_per_kind, options.set.width_px, options.set.height_px,
-         options.set.frame_rate_hz, 100.0 * options.set.half_rate_share, 0.5 * options.set.frame_rate_hz,
-         options.set.textures_dir.empty() ? "procedural" : options.set.textures_dir.c_str());
-  append(&text, "window: first flag at a true TTC in [%.2f, %.2f] s; earlier is early, later or never is missed\n",
-         options.window.latest_s, options.window.earliest_s);
-  for (std::size_t s = 0; s < r.per_seed.size(); ++s) append_seed(&text, r.seeds[s], r.per_seed[s]);
+void print_report(std::FILE* out, const FrontalEvalOptions& options, const FrontalEvalResult& r) {
+  std::fprintf(out,
+               "frontal-eval: %d seeds from %d, %d clips per kind, %dx%d at %g Hz (%.0f %% at %g Hz), textures %s\n",
+               options.seeds, options.first_seed, options.clips_per_kind, options.set.width_px, options.set.height_px,
+               options.set.frame_rate_hz, 100.0 * options.set.half_rate_share, 0.5 * options.set.frame_rate_hz,
+               options.set.textures_dir.empty() ? "procedural" : options.set.textures_dir.c_str());
+  std::fprintf(out, "window: first flag at a true TTC in [%.2f, %.2f] s; earlier is early, later or never is missed\n",
+               options.window.latest_s, options.window.earliest_s);
+  for (std::size_t s = 0; s < r.per_seed.size(); ++s) print_seed(out, r.seeds[s], r.per_seed[s]);
   const FrontalSeedSummary& m = r.summary;
-  append(&text,
-         "mean over %d seeds: in_window %.3f early %.3f missed %.3f, median true TTC at first flag %.2f s, "
-         "passing %.3f and nonapproach %.3f flags per 1000 frames\n",
-         m.seeds, m.in_window, m.early, m.missed, m.median_ttc_s, m.passing_per_1000, m.nonapproach_per_1000);
-  append(&text,
-         "worst seed: in_window %.3f (seed %d), early %.3f (seed %d), missed %.3f (seed %d), passing %.3f per 1000 "
-         "(seed %d), nonapproach %.3f per 1000 (seed %d)\n",
-         m.worst_in_window, m.worst_in_window_seed, m.worst_early, m.worst_early_seed, m.worst_missed,
-         m.worst_missed_seed, m.worst_passing_per_1000, m.worst_passing_seed, m.worst_nonapproach_per_1000,
-         m.worst_nonapproach_seed);
-  append(&text, "frames %lld in %.1f s (%.0f frames/s rendered and replayed, %d jobs)\n", r.frames, r.wall_s,
-         r.wall_s > 0 ? static_cast<double>(r.frames) / r.wall_s : 0.0, options.jobs);
-  text += frontal_eval_line(m) + "\n";
-  return text;
+  std::fprintf(out,
+               "mean over %d seeds: in_window %.3f early %.3f missed %.3f, median true TTC at first flag %.2f s, "
+               "passing %.3f and nonapproach %.3f flags per 1000 frames\n",
+               m.seeds, m.in_window, m.early, m.missed, m.median_ttc_s, m.passing_per_1000, m.nonapproach_per_1000);
+  std::fprintf(out,
+               "worst seed: in_window %.3f (seed %d), early %.3f (seed %d), missed %.3f (seed %d), "
+               "passing %.3f per 1000 (seed %d), nonapproach %.3f per 1000 (seed %d)\n",
+               m.worst_in_window, m.worst_in_window_seed, m.worst_early, m.worst_early_seed, m.worst_missed,
+               m.worst_missed_seed, m.worst_passing_per_1000, m.worst_passing_seed, m.worst_nonapproach_per_1000,
+               m.worst_nonapproach_seed);
+  std::fprintf(out, "frames %lld in %.1f s (%.0f frames/s rendered and replayed, %d jobs)\n", r.frames, r.wall_s,
+               r.wall_s > 0 ? static_cast<double>(r.frames) / r.wall_s : 0.0, options.jobs);
+  std::fprintf(out, "%s\n", frontal_eval_line(m).c_str());
 }
 
 }  // namespace
@@ -201,17 +189,18 @@ bool run_frontal_eval(const FrontalEvalOptions& options, FrontalEvalResult* resu
   }
   result->summary = summarise_seeds(result->per_seed, result->seeds);
   result->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::string text = report_text(options, *result);
-  if (report != nullptr) std::fputs(text.c_str(), report);
-  std::FILE* f = std::fopen((options.out_dir + "/frontal_eval.txt").c_str(), "w");
-  if (f == nullptr) return fail(error, "cannot write " + options.out_dir + "/frontal_eval.txt");
-  std::fputs(text.c_str(), f);
-  return std::fclose(f) == 0;
+  if (report != nullptr) print_report(report, options, *result);
+  const std::string path = options.out_dir + "/frontal_eval.txt";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return fail(error, "cannot write " + path);
+  print_report(f, options, *result);
+  return std::fclose(f) == 0 || fail(error, "cannot write " + path);
 }
 
 int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir) {
-  static const char* const kOwn[] = {"--seeds", "--seed",  "--out",  "--clips-per-kind", "--width", "--height",
-                                     "--fps",   "--data",  "--jobs", "--keep-frames",    "--no-progress", "--with-motion"};
+  static const char* const kOwn[] = {"--seeds", "--seed",        "--out",         "--clips-per-kind",
+                                     "--width", "--height",      "--fps",         "--data",
+                                     "--jobs",  "--keep-frames", "--no-progress", "--with-motion"};
   std::vector<const char*> known(std::begin(kOwn), std::end(kOwn));
   known.insert(known.end(), kDetectorOptionNames, kDetectorOptionNames + kDetectorOptionCount);
   known.push_back(nullptr);

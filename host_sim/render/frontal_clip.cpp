@@ -169,8 +169,10 @@ void draw_approach(SeededRandom& rng, const FrontalSetConfig& config, FrontalCli
                                     : 0.5 * target.size_m.y;
   target.y_m = rng.uniform(-0.6, 0.6) * (lateral_half_m + clip->vehicle_radius_m);
   double entry_x_m = 0.0;
-  if (!corridor_entry_x_m(target, 0.0, clip->start_ned_m.z, clip->vehicle_radius_m, &entry_x_m)) target.y_m = 0.0;
-  corridor_entry_x_m(target, 0.0, clip->start_ned_m.z, clip->vehicle_radius_m, &entry_x_m);
+  if (!corridor_entry_x_m(target, 0.0, clip->start_ned_m.z, clip->vehicle_radius_m, &entry_x_m)) {
+    target.y_m = 0.0;  // not reached with the sizes drawn; centred, it always meets the corridor
+    corridor_entry_x_m(target, 0.0, clip->start_ned_m.z, clip->vehicle_radius_m, &entry_x_m);
+  }
   target.x_m += entry_m - entry_x_m;
   clip->target_object = 0;
   clip->world.objects.push_back(target);
