@@ -434,38 +434,36 @@ bool IntruderScene::init(const IntruderSequence& sequence, std::string* error) {
   return true;
 }
 
-bool IntruderScene::render(int frame_index, const MutableGreyImage& out, IntruderFrameTruth* truth) const {
-  const IntruderSetSpec& spec = sequence_.set;
-  if (truth == nullptr || frame_index < 0 || frame_index >= spec.frames || out.width_px != spec.width_px ||
-      out.height_px != spec.height_px || out.stride_bytes < out.width_px) {
-    return false;
-  }
-  const double t_s = frame_index / spec.fps;
-  const CameraState state = camera_state_at(sequence_.camera, t_s);
-  const Vec3 eye = state.position_m;
-  const auto& r = state.world_from_camera;
-  const double inv_f = 1.0 / camera_.focal_px;
-  // World ray of pixel (x, y) = R * ((x + 0.5 - cx) / f, (y + 0.5 - cy) / f, 1):
-  // linear in x and y.
-  const Vec3 per_column{r[0][0] * inv_f, r[1][0] * inv_f, r[2][0] * inv_f};
-  const Vec3 per_row{r[0][1] * inv_f, r[1][1] * inv_f, r[2][1] * inv_f};
-  CameraState rotation_only = state;
-  rotation_only.position_m = Vec3{};
-  const Vec3 origin_ray =
-      to_world(rotation_only, Vec3{(0.5 - camera_.cx_px) * inv_f, (0.5 - camera_.cy_px) * inv_f, 1.0});
+// Per object and frame: its plane, the pixels it may touch, its tallies.
+struct IntruderScene::ObjectFrame {
+  bool active = false;
+  Vec3 centre;
+  PixelBox unclipped;
+  int x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // pixel range that can see it
+  double u_per_m = 0.0, v_per_m = 0.0;
+  int own_pixels = 0;      // its coverage >= 0.5
+  int visible_pixels = 0;  // its share of what is seen >= 0.5
+  int vx0 = 0, vx1 = -1, vy0 = 0, vy1 = -1;
+};
 
-  // Per object this frame: its plane, the pixels it may touch, its tallies.
-  struct ObjectFrame {
-    bool active = false;
-    Vec3 centre;
-    PixelBox unclipped;
-    int x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // pixel range that can see it
-    double u_per_m = 0.0, v_per_m = 0.0;
-    int own_pixels = 0;      // its coverage >= 0.5
-    int visible_pixels = 0;  // its share of what is seen >= 0.5
-    int vx0 = 0, vx1 = -1, vy0 = 0, vy1 = -1;
-  };
-  ObjectFrame objects[kMaxIntruders];
+// One surface a pixel's ray meets in front of the background.
+struct IntruderScene::Layer {
+  double t = 0.0;       // ray parameter of the hit
+  double cover = 0.0;   // share of the pixel the surface covers
+  double value = 0.0;
+  int object = -1;      // index, or -1 for the pole
+};
+
+// What every ray of one frame shares: the eye, the textures' scales.
+struct IntruderScene::FrameRays {
+  Vec3 eye;
+  double inv_f = 0.0;
+  double ground_texels_per_m = 0.0, backdrop_texels_per_m = 0.0, pole_texels_per_m = 0.0;
+  double pole_top_y_m = 0.0;
+};
+
+void IntruderScene::frame_objects(const CameraState& state, double t_s, ObjectFrame* objects) const {
+  const IntruderSetSpec& spec = sequence_.set;
   for (int k = 0; k < sequence_.object_count; ++k) {
     const IntruderObject& object = sequence_.objects[k];
     ObjectFrame& o = objects[k];
@@ -480,134 +478,128 @@ bool IntruderScene::render(int frame_index, const MutableGreyImage& out, Intrude
     o.u_per_m = object.texture_span / object.width_m;
     o.v_per_m = o.u_per_m * tex.width_px() / tex.height_px();
   }
+}
 
+// Background: the backdrop above the ground line, the ground below it,
+// blended by the backdrop's coverage of the pixel at the horizon (the line
+// where they meet), so that the horizon is antialiased like every other
+// edge: a hard step there crawls along the line as the camera moves and is
+// change a detector would rightly see. *t_background: the nearer hit.
+double IntruderScene::background_along(const FrameRays& f, const Vec3& d, double length2, double* t_background) const {
   const Texture& ground = texture(ground_slot_);
   const Texture& backdrop = texture(backdrop_slot_);
-  const double ground_texels_per_m = ground.width_px() / sequence_.ground_tile_m;
-  const double backdrop_texels_per_m = backdrop.width_px() / sequence_.backdrop_tile_m;
-  const IntruderPole& pole = sequence_.pole;
-  const Texture& pole_texture = texture(pole.present ? pole_slot_ : backdrop_slot_);
-  // The pole shows a strip a third of its texture wide.
-  const double pole_texels_per_m = pole_texture.width_px() / 3.0 / (2.0 * pole.half_width_m);
-  const double pole_top_y_m = sequence_.ground_y_m - pole.height_m;
-  SeededRandom noise(mix_seed(mix_seed(mix_seed(spec.seed, static_cast<std::uint64_t>(sequence_.index)), kNoiseStream),
-                              static_cast<std::uint64_t>(frame_index)));
-
-  struct Layer {
-    double t = 0.0;       // ray parameter of the hit
-    double cover = 0.0;   // share of the pixel the surface covers
-    double value = 0.0;
-    int object = -1;      // index, or -1 for the pole
-  };
-  for (int y = 0; y < spec.height_px; ++y) {
-    std::uint8_t* row = out.row(y);
-    const Vec3 row_ray = add(origin_ray, scale(per_row, y));
-    for (int x = 0; x < spec.width_px; ++x) {
-      const Vec3 d = add(row_ray, scale(per_column, x));
-      const double length2 = d.x * d.x + d.y * d.y + d.z * d.z;
-      // Background: the backdrop above the ground line, the ground below
-      // it, blended by the backdrop's coverage of the pixel at the horizon
-      // (the line where they meet), so that the horizon is antialiased like
-      // every other edge: a hard step there crawls along the line as the
-      // camera moves and is change a detector would rightly see.
-      double background = backdrop.mean();
-      double t_background = std::numeric_limits<double>::infinity();
-      double backdrop_cover = d.y > kMinRayComponent ? 0.0 : 1.0;
-      if (d.z > kMinRayComponent) {
-        const double t = (sequence_.backdrop_z_m - eye.z) / d.z;
-        const double footprint_m = t * length2 * inv_f / d.z;
-        const double hit_y_m = eye.y + t * d.y;
-        backdrop_cover = d.y > kMinRayComponent ? coverage(sequence_.ground_y_m - hit_y_m, footprint_m) : 1.0;
-        if (backdrop_cover > 0.0) {
-          t_background = t;
-          // Upright, its bottom edge on the ground line, centred on x = 0.
-          background = backdrop.sample(0.5 + (eye.x + t * d.x) * backdrop_texels_per_m / backdrop.width_px(),
-                                       1.0 + (hit_y_m - sequence_.ground_y_m) * backdrop_texels_per_m /
-                                                 backdrop.height_px(),
-                                       footprint_m * backdrop_texels_per_m, TextureWrap::kMirror);
-        }
-      }
-      if (d.y > kMinRayComponent && backdrop_cover < 1.0) {
-        const double t = (sequence_.ground_y_m - eye.y) / d.y;
-        t_background = std::min(t_background, t);
-        // Geometric mean of the pixel's footprint across and along the ray.
-        const double footprint_m = t * length2 * inv_f / std::sqrt(d.y * std::sqrt(length2));
-        const double on_ground = ground.sample((eye.x + t * d.x) * ground_texels_per_m / ground.width_px(),
-                                               (eye.z + t * d.z) * ground_texels_per_m / ground.height_px(),
-                                               footprint_m * ground_texels_per_m, TextureWrap::kMirror);
-        background = backdrop_cover * background + (1.0 - backdrop_cover) * on_ground;
-      }
-      Layer layers[1 + kMaxIntruders];
-      int layer_count = 0;
-      if (pole.present && d.z > kMinRayComponent) {
-        const double t = (pole.z_m - eye.z) / d.z;
-        if (t > 0.0 && t < t_background) {
-          const double footprint_m = t * length2 * inv_f / d.z;
-          const double across_m = eye.x + t * d.x - pole.x_m;
-          const double hit_y_m = eye.y + t * d.y;
-          const double cover =
-              coverage(pole.half_width_m - std::fabs(across_m), footprint_m) *
-              coverage(std::min(sequence_.ground_y_m - hit_y_m, hit_y_m - pole_top_y_m), footprint_m);
-          if (cover > 0.0) {
-            layers[layer_count++] =
-                Layer{t, cover,
-                      pole_texture.sample(0.5 + across_m * pole_texels_per_m / pole_texture.width_px(),
-                                          hit_y_m * pole_texels_per_m / pole_texture.height_px(),
-                                          footprint_m * pole_texels_per_m, TextureWrap::kMirror),
-                      -1};
-          }
-        }
-      }
-      for (int k = 0; k < sequence_.object_count; ++k) {
-        const ObjectFrame& o = objects[k];
-        if (!o.active || x < o.x0 || x > o.x1 || y < o.y0 || y > o.y1 || d.z <= kMinRayComponent) continue;
-        const double t = (o.centre.z - eye.z) / d.z;
-        if (!(t > 0.0 && t < t_background)) continue;
-        const IntruderObject& object = sequence_.objects[k];
-        const double footprint_m = t * length2 * inv_f / d.z;
-        const double across_m = eye.x + t * d.x - o.centre.x;
-        const double down_m = eye.y + t * d.y - o.centre.y;
-        const double cover = coverage(0.5 * object.width_m - std::fabs(across_m), footprint_m) *
-                             coverage(0.5 * object.height_m - std::fabs(down_m), footprint_m);
-        if (cover <= 0.0) continue;
-        const Texture& tex = texture(object_slots_[k]);
-        const double texel =
-            tex.sample(object.texture_u + across_m * o.u_per_m, object.texture_v + down_m * o.v_per_m,
-                       footprint_m * o.u_per_m * tex.width_px(), TextureWrap::kClamp);
-        const double value = tex.mean() + object.grey_offset + object.grey_gain * (texel - tex.mean());
-        layers[layer_count++] = Layer{t, cover, value, k};
-      }
-      // Front to back (insertion sort: at most five layers).
-      for (int i = 1; i < layer_count; ++i) {
-        for (int j = i; j > 0 && layers[j].t < layers[j - 1].t; --j) std::swap(layers[j], layers[j - 1]);
-      }
-      double remaining = 1.0;
-      double value = 0.0;
-      for (int i = 0; i < layer_count; ++i) {
-        const Layer& layer = layers[i];
-        const double share = layer.cover * remaining;
-        value += share * std::clamp(layer.value, 0.0, 255.0);
-        remaining -= share;
-        if (layer.object < 0) continue;
-        ObjectFrame& o = objects[layer.object];
-        if (layer.cover >= 0.5) ++o.own_pixels;
-        if (share >= 0.5) {
-          if (o.visible_pixels++ == 0) {
-            o.vx0 = o.vx1 = x;
-            o.vy0 = o.vy1 = y;
-          }
-          o.vx0 = std::min(o.vx0, x);
-          o.vx1 = std::max(o.vx1, x);
-          o.vy0 = std::min(o.vy0, y);
-          o.vy1 = std::max(o.vy1, y);
-        }
-      }
-      value = (value + remaining * background) * sequence_.brightness_gain;
-      if (spec.noise_sigma > 0.0) value += spec.noise_sigma * noise.approx_gaussian();
-      row[x] = static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
+  const Vec3& eye = f.eye;
+  double background = backdrop.mean();
+  *t_background = std::numeric_limits<double>::infinity();
+  double backdrop_cover = d.y > kMinRayComponent ? 0.0 : 1.0;
+  if (d.z > kMinRayComponent) {
+    const double t = (sequence_.backdrop_z_m - eye.z) / d.z;
+    const double footprint_m = t * length2 * f.inv_f / d.z;
+    const double hit_y_m = eye.y + t * d.y;
+    backdrop_cover = d.y > kMinRayComponent ? coverage(sequence_.ground_y_m - hit_y_m, footprint_m) : 1.0;
+    if (backdrop_cover > 0.0) {
+      *t_background = t;
+      // Upright, its bottom edge on the ground line, centred on x = 0.
+      background = backdrop.sample(0.5 + (eye.x + t * d.x) * f.backdrop_texels_per_m / backdrop.width_px(),
+                                   1.0 + (hit_y_m - sequence_.ground_y_m) * f.backdrop_texels_per_m /
+                                             backdrop.height_px(),
+                                   footprint_m * f.backdrop_texels_per_m, TextureWrap::kMirror);
     }
   }
+  if (d.y > kMinRayComponent && backdrop_cover < 1.0) {
+    const double t = (sequence_.ground_y_m - eye.y) / d.y;
+    *t_background = std::min(*t_background, t);
+    // Geometric mean of the pixel's footprint across and along the ray.
+    const double footprint_m = t * length2 * f.inv_f / std::sqrt(d.y * std::sqrt(length2));
+    const double on_ground = ground.sample((eye.x + t * d.x) * f.ground_texels_per_m / ground.width_px(),
+                                           (eye.z + t * d.z) * f.ground_texels_per_m / ground.height_px(),
+                                           footprint_m * f.ground_texels_per_m, TextureWrap::kMirror);
+    background = backdrop_cover * background + (1.0 - backdrop_cover) * on_ground;
+  }
+  return background;
+}
 
+// The pole and the objects the ray meets before the background, unsorted.
+int IntruderScene::layers_along(const FrameRays& f, const Vec3& d, double length2, double t_background, int x, int y,
+                                const ObjectFrame* objects, Layer* layers) const {
+  const Vec3& eye = f.eye;
+  const IntruderPole& pole = sequence_.pole;
+  int layer_count = 0;
+  if (pole.present && d.z > kMinRayComponent) {
+    const Texture& pole_texture = texture(pole_slot_);
+    const double t = (pole.z_m - eye.z) / d.z;
+    if (t > 0.0 && t < t_background) {
+      const double footprint_m = t * length2 * f.inv_f / d.z;
+      const double across_m = eye.x + t * d.x - pole.x_m;
+      const double hit_y_m = eye.y + t * d.y;
+      const double cover = coverage(pole.half_width_m - std::fabs(across_m), footprint_m) *
+                           coverage(std::min(sequence_.ground_y_m - hit_y_m, hit_y_m - f.pole_top_y_m), footprint_m);
+      if (cover > 0.0) {
+        layers[layer_count++] =
+            Layer{t, cover,
+                  pole_texture.sample(0.5 + across_m * f.pole_texels_per_m / pole_texture.width_px(),
+                                      hit_y_m * f.pole_texels_per_m / pole_texture.height_px(),
+                                      footprint_m * f.pole_texels_per_m, TextureWrap::kMirror),
+                  -1};
+      }
+    }
+  }
+  for (int k = 0; k < sequence_.object_count; ++k) {
+    const ObjectFrame& o = objects[k];
+    if (!o.active || x < o.x0 || x > o.x1 || y < o.y0 || y > o.y1 || d.z <= kMinRayComponent) continue;
+    const double t = (o.centre.z - eye.z) / d.z;
+    if (!(t > 0.0 && t < t_background)) continue;
+    const IntruderObject& object = sequence_.objects[k];
+    const double footprint_m = t * length2 * f.inv_f / d.z;
+    const double across_m = eye.x + t * d.x - o.centre.x;
+    const double down_m = eye.y + t * d.y - o.centre.y;
+    const double cover = coverage(0.5 * object.width_m - std::fabs(across_m), footprint_m) *
+                         coverage(0.5 * object.height_m - std::fabs(down_m), footprint_m);
+    if (cover <= 0.0) continue;
+    const Texture& tex = texture(object_slots_[k]);
+    const double texel = tex.sample(object.texture_u + across_m * o.u_per_m, object.texture_v + down_m * o.v_per_m,
+                                    footprint_m * o.u_per_m * tex.width_px(), TextureWrap::kClamp);
+    const double value = tex.mean() + object.grey_offset + object.grey_gain * (texel - tex.mean());
+    layers[layer_count++] = Layer{t, cover, value, k};
+  }
+  return layer_count;
+}
+
+// Front to back over the layers; tallies each object's own and visible
+// pixels. Returns the layers' value and *remaining, the share left for the
+// background.
+double IntruderScene::composite(Layer* layers, int layer_count, int x, int y, ObjectFrame* objects,
+                                double* remaining) {
+  // Insertion sort: at most five layers.
+  for (int i = 1; i < layer_count; ++i) {
+    for (int j = i; j > 0 && layers[j].t < layers[j - 1].t; --j) std::swap(layers[j], layers[j - 1]);
+  }
+  *remaining = 1.0;
+  double value = 0.0;
+  for (int i = 0; i < layer_count; ++i) {
+    const Layer& layer = layers[i];
+    const double share = layer.cover * *remaining;
+    value += share * std::clamp(layer.value, 0.0, 255.0);
+    *remaining -= share;
+    if (layer.object < 0) continue;
+    ObjectFrame& o = objects[layer.object];
+    if (layer.cover >= 0.5) ++o.own_pixels;
+    if (share >= 0.5) {
+      if (o.visible_pixels++ == 0) {
+        o.vx0 = o.vx1 = x;
+        o.vy0 = o.vy1 = y;
+      }
+      o.vx0 = std::min(o.vx0, x);
+      o.vx1 = std::max(o.vx1, x);
+      o.vy0 = std::min(o.vy0, y);
+      o.vy1 = std::max(o.vy1, y);
+    }
+  }
+  return value;
+}
+
+void IntruderScene::fill_truth(int frame_index, double t_s, const ObjectFrame* objects, IntruderFrameTruth* truth) const {
+  const IntruderSetSpec& spec = sequence_.set;
   *truth = IntruderFrameTruth{};
   truth->frame = frame_index + 1;
   truth->t_s = t_s;
@@ -624,6 +616,57 @@ bool IntruderScene::render(int frame_index, const MutableGreyImage& out, Intrude
     if (box.box.w_px <= 0.0 || box.box.h_px <= 0.0) continue;
     truth->boxes[truth->count++] = box;
   }
+}
+
+bool IntruderScene::render(int frame_index, const MutableGreyImage& out, IntruderFrameTruth* truth) const {
+  const IntruderSetSpec& spec = sequence_.set;
+  if (truth == nullptr || frame_index < 0 || frame_index >= spec.frames || out.width_px != spec.width_px ||
+      out.height_px != spec.height_px || out.stride_bytes < out.width_px) {
+    return false;
+  }
+  const double t_s = frame_index / spec.fps;
+  const CameraState state = camera_state_at(sequence_.camera, t_s);
+  const auto& r = state.world_from_camera;
+  FrameRays f;
+  f.eye = state.position_m;
+  f.inv_f = 1.0 / camera_.focal_px;
+  // World ray of pixel (x, y) = R * ((x + 0.5 - cx) / f, (y + 0.5 - cy) / f, 1):
+  // linear in x and y.
+  const Vec3 per_column{r[0][0] * f.inv_f, r[1][0] * f.inv_f, r[2][0] * f.inv_f};
+  const Vec3 per_row{r[0][1] * f.inv_f, r[1][1] * f.inv_f, r[2][1] * f.inv_f};
+  CameraState rotation_only = state;
+  rotation_only.position_m = Vec3{};
+  const Vec3 origin_ray =
+      to_world(rotation_only, Vec3{(0.5 - camera_.cx_px) * f.inv_f, (0.5 - camera_.cy_px) * f.inv_f, 1.0});
+  ObjectFrame objects[kMaxIntruders];
+  frame_objects(state, t_s, objects);
+
+  const IntruderPole& pole = sequence_.pole;
+  f.ground_texels_per_m = texture(ground_slot_).width_px() / sequence_.ground_tile_m;
+  f.backdrop_texels_per_m = texture(backdrop_slot_).width_px() / sequence_.backdrop_tile_m;
+  // The pole shows a strip a third of its texture wide.
+  f.pole_texels_per_m = texture(pole.present ? pole_slot_ : backdrop_slot_).width_px() / 3.0 / (2.0 * pole.half_width_m);
+  f.pole_top_y_m = sequence_.ground_y_m - pole.height_m;
+  SeededRandom noise(mix_seed(mix_seed(mix_seed(spec.seed, static_cast<std::uint64_t>(sequence_.index)), kNoiseStream),
+                              static_cast<std::uint64_t>(frame_index)));
+  for (int y = 0; y < spec.height_px; ++y) {
+    std::uint8_t* row = out.row(y);
+    const Vec3 row_ray = add(origin_ray, scale(per_row, y));
+    for (int x = 0; x < spec.width_px; ++x) {
+      const Vec3 d = add(row_ray, scale(per_column, x));
+      const double length2 = d.x * d.x + d.y * d.y + d.z * d.z;
+      double t_background = 0.0;
+      const double background = background_along(f, d, length2, &t_background);
+      Layer layers[1 + kMaxIntruders];
+      const int layer_count = layers_along(f, d, length2, t_background, x, y, objects, layers);
+      double remaining = 1.0;
+      double value = composite(layers, layer_count, x, y, objects, &remaining);
+      value = (value + remaining * background) * sequence_.brightness_gain;
+      if (spec.noise_sigma > 0.0) value += spec.noise_sigma * noise.approx_gaussian();
+      row[x] = static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
+    }
+  }
+  fill_truth(frame_index, t_s, objects, truth);
   return true;
 }
 

@@ -204,6 +204,16 @@ class IntruderScene {
  private:
   const Texture& texture(int slot) const { return textures_[static_cast<std::size_t>(slot)]; }
   int texture_slot(const std::string& name) const;
+  // One frame's rendering, in the order render() calls them.
+  struct ObjectFrame;
+  struct Layer;
+  struct FrameRays;
+  void frame_objects(const CameraState& state, double t_s, ObjectFrame* objects) const;
+  double background_along(const FrameRays& rays, const Vec3& d, double length2, double* t_background) const;
+  int layers_along(const FrameRays& rays, const Vec3& d, double length2, double t_background, int x, int y,
+                   const ObjectFrame* objects, Layer* layers) const;
+  static double composite(Layer* layers, int layer_count, int x, int y, ObjectFrame* objects, double* remaining);
+  void fill_truth(int frame_index, double t_s, const ObjectFrame* objects, IntruderFrameTruth* truth) const;
 
   IntruderSequence sequence_;
   PinholeCamera camera_;
