@@ -13,7 +13,8 @@ function(loom_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)
   # Under qemu, wall-clock checks mean nothing: tests read this and skip them.
   if(CMAKE_CROSSCOMPILING)
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT LOOM_UNDER_EMULATION=1)
+    # Emulated, the suites run 10-30 times slower than on the host.
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT LOOM_UNDER_EMULATION=1 TIMEOUT 1800)
   endif()
 endfunction()
 

@@ -10,6 +10,7 @@
 #include <doctest/doctest.h>
 
 #include "host_sim/app/frontal_eval_command.hpp"
+#include "tests/support/emulation.hpp"
 #include "tests/support/temp_folder.hpp"
 
 using namespace loom::host;
@@ -22,6 +23,11 @@ bool exists(const std::string& path) {
 }  // namespace
 
 TEST_CASE("frontal-eval: one seed, one clip per kind, through the firmware app") {
+  if (loom::test::under_emulation()) {
+    MESSAGE("skipped under qemu: rendering and replaying the clips takes minutes emulated; the host and sanitizer "
+            "builds run it");
+    return;
+  }
   loom::test::TempFolder tmp;
   REQUIRE(tmp.ok());
   FrontalEvalOptions options;

@@ -48,6 +48,11 @@ TEST_CASE("the default motion detector and tracker find the walkers of vtest_a (
     return;
   }
   cv::setNumThreads(0);
+  if (loom::test::under_emulation()) {
+    MESSAGE("skipped under qemu: the firmware replay of vtest_a takes most of the emulated run; the sanitizer build "
+            "replays its first 120 frames and the host build the whole sequence");
+    return;
+  }
   const bool reduced = loom::test::reduced_data_run();
   loom::test::TempFolder temp;
   loom::host::ReplayOptions options;
