@@ -18,17 +18,6 @@ BoundingBox to_bounding_box(const BoxMeasurement& z) {
   return b;
 }
 
-int count_bits(std::uint32_t v) {
-  int n = 0;
-  for (; v != 0; v &= v - 1) ++n;
-  return n;
-}
-
-std::uint32_t window_mask(int frames) {
-  if (frames >= 32) return 0xFFFFFFFFu;
-  if (frames <= 0) return 0u;
-  return (1u << static_cast<unsigned>(frames)) - 1u;
-}
 
 }  // namespace
 
@@ -140,10 +129,10 @@ bool MultiTargetTracker::step(double t_s, Span<const BoundingBox> detections, Tr
   int track_to_det[cap::kMaxTracks];
   bool det_taken[cap::kMaxMotionClusters] = {};
   associate(dets, track_to_det);
-  apply(dets, track_to_det, det_taken);
-  run_lifecycle();
-  give_birth(dets, det_taken);
-  report(out);
+  apply(t_s, dets, track_to_det, det_taken);
+  run_lifecycle(t_s);
+  give_birth(t_s, dets, det_taken);
+  report(t_s, out);
   return true;
 }
 
@@ -206,15 +195,14 @@ void MultiTargetTracker::associate(const Detections& dets, int* track_to_det) {
   }
 }
 
-void MultiTargetTracker::apply(const Detections& dets, const int* track_to_det, bool* det_taken) {
+void MultiTargetTracker::apply(double t_s, const Detections& dets, const int* track_to_det, bool* det_taken) {
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& t = tracks_[i];
     const int c = track_to_det[i];
-    t.hit_history <<= 1;
     if (c >= 0 && t.filter.update(dets[static_cast<std::size_t>(c)])) {
       det_taken[c] = true;
       t.updated = true;
-      t.hit_history |= 1u;
+      t.last_hit_t_s = t_s;
       ++t.hits;
       t.misses = 0;
     } else {
@@ -223,22 +211,22 @@ void MultiTargetTracker::apply(const Detections& dets, const int* track_to_det, 
   }
 }
 
-bool MultiTargetTracker::confirmable(const Track& t) const {
-  return count_bits(t.hit_history & window_mask(config_.confirm_window_frames)) >= config_.confirm_hits;
+bool MultiTargetTracker::confirmable(const Track& t, double t_s) const {
+  return t.hits >= config_.confirm_hits && t_s - t.birth_t_s <= config_.confirm_window_s;
 }
 
-void MultiTargetTracker::run_lifecycle() {
+void MultiTargetTracker::run_lifecycle(double t_s) {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& t = tracks_[i];
-    if (!t.confirmed && t.age_frames <= config_.confirm_window_frames && confirmable(t)) {
+    if (!t.confirmed && confirmable(t, t_s)) {
       t.confirmed = true;
       ++counters_.confirmations;
     }
-    // A tentative track has its first N frames to earn M hits; a confirmed
-    // one may coast max_coast_frames frames.
-    const bool expired = t.confirmed ? t.misses > config_.max_coast_frames
-                                     : t.age_frames >= config_.confirm_window_frames || t.misses > config_.max_coast_frames;
+    // A tentative track has its first confirm_window_s to earn M hits; a
+    // confirmed one may coast max_coast_s after its last hit.
+    const bool coasted_out = t_s - t.last_hit_t_s > config_.max_coast_s;
+    const bool expired = t.confirmed ? coasted_out : t_s - t.birth_t_s > config_.confirm_window_s || coasted_out;
     if (expired) {
       ++counters_.deletions;
       continue;
@@ -249,7 +237,7 @@ void MultiTargetTracker::run_lifecycle() {
   tracks_.resize(kept);  // order, and so id order, is kept
 }
 
-void MultiTargetTracker::give_birth(const Detections& dets, const bool* det_taken) {
+void MultiTargetTracker::give_birth(double t_s, const Detections& dets, const bool* det_taken) {
   for (std::size_t c = 0; c < dets.size(); ++c) {
     if (det_taken[c]) continue;
     const BoundingBox box = to_bounding_box(dets[c]);
@@ -268,7 +256,7 @@ void MultiTargetTracker::give_birth(const Detections& dets, const bool* det_take
     t.filter = BoxKalman(config_.filter);
     if (!t.filter.initialise(dets[c])) continue;  // collect() admitted only valid boxes
     t.id = next_id_;
-    t.hit_history = 1u;
+    t.birth_t_s = t.last_hit_t_s = t_s;
     t.hits = 1;
     t.age_frames = 1;
     t.updated = true;
@@ -279,14 +267,14 @@ void MultiTargetTracker::give_birth(const Detections& dets, const bool* det_take
     ++next_id_;
     ++counters_.births;
     Track& born = tracks_.back();
-    if (confirmable(born)) {  // M = 1 confirms at birth
+    if (confirmable(born, t_s)) {  // M = 1 confirms at birth
       born.confirmed = true;
       ++counters_.confirmations;
     }
   }
 }
 
-void MultiTargetTracker::report(TrackReports* out) const {
+void MultiTargetTracker::report(double t_s, TrackReports* out) const {
   for (const Track& t : tracks_) {
     if (!t.confirmed) continue;
     const BoxState& x = t.filter.state();
@@ -305,6 +293,8 @@ void MultiTargetTracker::report(TrackReports* out) const {
     r.hits = t.hits;
     r.misses = t.misses;
     r.age_frames = t.age_frames;
+    r.age_s = static_cast<float>(t_s - t.birth_t_s);
+    r.since_hit_s = static_cast<float>(t_s - t.last_hit_t_s);
     r.updated = t.updated;
     out->push_back(r);  // cannot overflow: both hold cap::kMaxTracks
   }

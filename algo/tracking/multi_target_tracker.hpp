@@ -28,9 +28,11 @@
 // - lifecycle: a detection no track takes starts a tentative track (unless
 //   it overlaps an updated track by birth_suppression_iou: a fragment of a
 //   tracked object); tentative becomes confirmed after confirm_hits hits in
-//   its first confirm_window_frames frames (M of N), else it is deleted; a
-//   confirmed track coasts on its prediction through up to max_coast_frames
-//   consecutive misses and is deleted after more.
+//   its first confirm_window_s seconds (M hits in a time window), else it is
+//   deleted; a confirmed track coasts on its prediction while its last hit
+//   is at most max_coast_s old and is deleted after. Times, not frame
+//   counts: a dropped frame is no frame of evidence, and the filter is
+//   already predicted over the real dt.
 // - out of room: detections beyond cap::kMaxMotionClusters are dropped, a
 //   birth into a full table (cap::kMaxTracks) is refused; both are counted
 //   (TrackerCounters), existing tracks are never evicted for a newcomer.
@@ -62,16 +64,18 @@ struct MultiTargetTrackerConfig {
   bool fallback_enabled = true;
   double fallback_min_iou = 0.3;
   double fallback_centre_radius_rel = 0.5;
-  // M of N confirmation. 3 of 5 frames (100 ms of 167 at 30 Hz): a single
-  // spurious cluster, or two in a row, never reports; a real target reports
-  // within a tenth of a second. confirm_window_frames must be 1..32.
+  // Confirmation: confirm_hits detections within confirm_window_s of the
+  // birth (the birth's included). 3 hits within 0.15 s (3 of the 5 frames
+  // 0 .. 133 ms at 30 Hz): a single spurious cluster, or two in a row, never
+  // reports; a real target reports within a tenth of a second.
   int confirm_hits = 3;
-  int confirm_window_frames = 5;
-  // Consecutive missed frames a confirmed track survives on its prediction.
-  // 5 (167 ms at 30 Hz): the detector loses a target for a few frames when
-  // its motion matches the background's (section III.1.iii); the tracks must survive at
-  // least 3 missing frames (docs/tracking.md).
-  int max_coast_frames = 5;
+  double confirm_window_s = 0.15;
+  // How long a confirmed track survives on its prediction after its last
+  // hit. 0.18 s (5 missed frames at 30 Hz, with half a period of margin on
+  // the frame clock): the detector loses a target for a few frames when its
+  // motion matches the background's (seed 001, III.1.b.iii); the tracks
+  // must survive at least 3 missing frames (docs/tracking.md).
+  double max_coast_s = 0.18;
   // An unmatched detection that overlaps a track updated this frame by at
   // least this IoU is a fragment of that object, not a new one.
   double birth_suppression_iou = 0.5;
@@ -90,6 +94,8 @@ struct TrackReport {
   int hits = 0;        // frames with an associated detection, since birth
   int misses = 0;      // consecutive frames without one (0 when updated this frame)
   int age_frames = 0;  // frames since birth, the birth frame counting 1
+  float age_s = 0;     // time since birth (s)
+  float since_hit_s = 0;  // time since the last hit (s; 0 when updated this frame)
   bool updated = false;  // false: coasting, the box is the prediction
   BoundingBox box() const;
 };
@@ -131,7 +137,7 @@ class MultiTargetTracker {
   struct Track {
     BoxKalman filter;
     std::uint32_t id = 0;
-    std::uint32_t hit_history = 0;  // bit 0: this frame, bit k: k frames ago
+    double birth_t_s = 0, last_hit_t_s = 0;
     int hits = 0, misses = 0, age_frames = 0;
     bool confirmed = false;
     bool updated = false;
@@ -140,11 +146,11 @@ class MultiTargetTracker {
 
   void collect(Span<const BoundingBox> detections, Detections* valid);
   void associate(const Detections& dets, int* track_to_det);
-  void apply(const Detections& dets, const int* track_to_det, bool* det_taken);
-  void run_lifecycle();
-  void give_birth(const Detections& dets, const bool* det_taken);
-  void report(TrackReports* out) const;
-  bool confirmable(const Track& t) const;
+  void apply(double t_s, const Detections& dets, const int* track_to_det, bool* det_taken);
+  void run_lifecycle(double t_s);
+  void give_birth(double t_s, const Detections& dets, const bool* det_taken);
+  void report(double t_s, TrackReports* out) const;
+  bool confirmable(const Track& t, double t_s) const;
 
   MultiTargetTrackerConfig config_{};
   TrackerCounters counters_{};

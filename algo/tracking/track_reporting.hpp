@@ -10,7 +10,7 @@
 //    with each missed frame) is at most coast_max_centre_std_rel of its
 //    size sqrt(w h).
 // The track itself stays alive with its id for the tracker's
-// max_coast_frames either way, so a target that comes back keeps it. On
+// max_coast_s either way, so a target that comes back keeps it. On
 // vtest_a the two rules take recall / precision 0.860 / 0.829 to
 // 0.844 / 0.880 (docs/moving-obstacles.md). Pure.
 #pragma once

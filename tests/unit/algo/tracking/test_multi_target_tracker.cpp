@@ -99,9 +99,11 @@ TEST_CASE("track box IoU: identical boxes 1, disjoint 0, half-shifted 1/3") {
 }
 
 TEST_CASE("tracker: a target is confirmed after M hits, keeps its id through 3 missing frames, and is deleted after more") {
-  MultiTargetTracker tracker;  // defaults: 3 of 5, coast 5
+  MultiTargetTracker tracker;  // defaults: 3 hits within 0.15 s, coast 0.18 s
   const MultiTargetTrackerConfig& c = tracker.config();
-  REQUIRE(c.max_coast_frames >= 3);
+  // Frames the coast lasts at this frame rate (5 at 30 Hz).
+  const int coast_frames = static_cast<int>(std::floor(c.max_coast_s / kDt + 1e-9));
+  REQUIRE(coast_frames >= 3);
   TrackReports out;
   int frame = 0;
   auto target = [&](int k) { return box_at(100 + 2.0 * k, 80 + 1.0 * k, 24, 16); };
@@ -139,9 +141,9 @@ TEST_CASE("tracker: a target is confirmed after M hits, keeps its id through 3 m
     CHECK(out[0].updated);
     CHECK(out[0].misses == 0);
   }
-  for (int miss = 1; miss <= c.max_coast_frames + 1; ++miss, ++frame) {
+  for (int miss = 1; miss <= coast_frames + 1; ++miss, ++frame) {
     REQUIRE(tracker.step(frame * kDt, Span<const BoundingBox>(), &out));
-    if (miss <= c.max_coast_frames) {
+    if (miss <= coast_frames) {
       CHECK(out.size() == 1);
     } else {
       CHECK(out.empty());  // one miss more than the coast allows: deleted
