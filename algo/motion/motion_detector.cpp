@@ -40,7 +40,8 @@ bool config_valid(const MotionDetectorConfig& c) {
          c.forward_backward_max_px > 0 && c.lk_min_eigen_threshold >= 0 && c.moving_min_eigen_threshold >= 0 && c.b_threshold >= 1 && c.b_threshold <= 254 &&
          c.candidate_cell_fraction_of_width > 0 && c.motion_difference_threshold_px2 >= 0 &&
          c.cluster_link_fraction_of_width > 0 && c.min_cluster_points >= 1 && c.min_cluster_side_cells >= 0 && c.moving_lk_window_px >= 5 &&
-         c.moving_lk_window_px <= c.lk_window_px && c.min_cluster_mean_residual_px >= 0 && c.changed_cell_min_fraction >= 0 && c.changed_cell_min_fraction <= 1 &&
+         c.moving_lk_window_px <= c.lk_window_px && c.moving_lk_min_window_px >= 5 &&
+         c.moving_lk_min_window_px <= c.moving_lk_window_px && c.two_interval_variance_ratio >= 1 && c.min_cluster_mean_residual_px >= 0 && c.changed_cell_min_fraction >= 0 && c.changed_cell_min_fraction <= 1 &&
          c.fit.min_inliers >= 4;
 }
 
@@ -138,7 +139,7 @@ std::size_t MotionDetector::arena_bytes_needed(const MotionDetectorConfig& confi
   const int cell = cell_size_px(config, bw);
   const std::size_t cells = std::size_t(bw / cell) * std::size_t(bh / cell);
   // 3 frames, B, the warp scratch, its validity, B's validity.
-  return std::size_t(kFrames + 4) * image + 2 * (cells * sizeof(int) + alignof(int)) + 2 * pyramid_bytes(bw, bh, config.lk_window_px, lk_levels, true) +
+  return std::size_t(kFrames + 4) * image + 7 * (cells * sizeof(int) + alignof(int)) + kFrames * pyramid_bytes(bw, bh, config.lk_window_px, lk_levels, true) +
          (p > 0 ? pyramid_bytes(width_px, height_px, config.lk_window_px, p, false) : 0);
 }
 
@@ -175,6 +176,7 @@ bool MotionDetector::init(const MotionDetectorConfig& config, int width_px, int 
   config_.max_corners = std::min(config.max_corners, cap::kMaxFlowPoints);
   if (config_.lk_window_px % 2 == 0) ++config_.lk_window_px;
   if (config_.moving_lk_window_px % 2 == 0) ++config_.moving_lk_window_px;
+  if (config_.moving_lk_min_window_px % 2 == 0) ++config_.moving_lk_min_window_px;
   width_px_ = width_px;
   height_px_ = height_px;
   b_level_ = level_for_processing(config_, width_px, height_px, &b_width_px_, &b_height_px_);
@@ -204,7 +206,10 @@ bool MotionDetector::init(const MotionDetectorConfig& config, int width_px, int 
   const std::size_t cells = std::size_t(grid_w_) * std::size_t(grid_h_);
   cell_parent_ = arena->allocate_array<int>(cells);
   region_point_ = arena->allocate_array<int>(cells);
-  if (cell_parent_.empty() || region_point_.empty()) return false;
+  region_short_px_ = arena->allocate_array<int>(cells);
+  region_extent_ = arena->allocate_array<int>(4 * cells);
+  if (cell_parent_.empty() || region_point_.empty() || region_short_px_.empty() || region_extent_.empty())
+    return false;
   for (int& r : region_point_) r = -1;
 
   gftt_ = cv::GFTTDetector::create(config_.max_corners, config_.corner_quality,
@@ -269,8 +274,8 @@ int MotionDetector::track(const Pyramid& a, const Pyramid& b, const Point2f* fro
 }
 
 MotionFrameStatus MotionDetector::fit_background(MotionDiagnostics* d) {
-  const Pyramid& prev = pyramids_[1 - newest_pyramid_];
-  const Pyramid& cur = pyramids_[newest_pyramid_];
+  const Pyramid& prev = pyramid_at(1);
+  const Pyramid& cur = pyramid_at(0);
   // a.i: Shi-Tomasi corners on F_{t-1}.
   keypoints_.clear();
   {
@@ -404,37 +409,120 @@ int MotionDetector::region_of(const Point2f& p) {
   return -1;
 }
 
+// Per root cell of the changed regions (after link_changed_cells): the
+// region's shorter side in px, for the LK window of the points on it.
+void MotionDetector::measure_regions() {
+  const int cells = grid_w_ * grid_h_;
+  int* ext = region_extent_.data();
+  for (int g = 0; g < cells; ++g) {
+    if (cell_parent_[std::size_t(g)] < 0) continue;
+    const int r = find_root(cell_parent_.data(), g), gx = g % grid_w_, gy = g / grid_w_;
+    int* e = ext + 4 * r;
+    if (r == g) {
+      e[0] = e[1] = gx;
+      e[2] = e[3] = gy;
+    }
+    e[0] = std::min(e[0], gx);
+    e[1] = std::max(e[1], gx);
+    e[2] = std::min(e[2], gy);
+    e[3] = std::max(e[3], gy);
+  }
+  // The root is the lowest index of its region, so it was visited first.
+  for (int g = 0; g < cells; ++g) {
+    if (cell_parent_[std::size_t(g)] != g) continue;
+    const int* e = ext + 4 * g;
+    region_short_px_[std::size_t(g)] = (std::min(e[1] - e[0], e[3] - e[2]) + 1) * cell_px_;
+  }
+}
+
+// The LK window of a point on B: the shorter side of its changed region,
+// down to one of three classes (min, midway, max); a point on no region
+// gets the largest.
+int MotionDetector::window_for(const Point2f& p) const {
+  const int hi = config_.moving_lk_window_px, lo = config_.moving_lk_min_window_px;
+  const int gx = static_cast<int>(p.x) / cell_px_, gy = static_cast<int>(p.y) / cell_px_;
+  if (gx < 0 || gy < 0 || gx >= grid_w_ || gy >= grid_h_) return hi;
+  int g = gy * grid_w_ + gx;
+  if (cell_parent_[std::size_t(g)] < 0) return hi;
+  int* parent = const_cast<int*>(cell_parent_.data());
+  g = find_root(parent, g);
+  const int side = region_short_px_[std::size_t(g)];
+  const int mid = ((lo + hi) / 2) | 1;
+  return side >= hi ? hi : (side >= mid ? mid : lo);
+}
+
+// LK of the moving candidates from pyramid a to b, one call per window class.
+int MotionDetector::track_moving(int n, const Pyramid& a, const Pyramid& b, Point2f* to, std::uint8_t* ok) {
+  const int hi = config_.moving_lk_window_px, lo = config_.moving_lk_min_window_px;
+  const int classes[3] = {lo, ((lo + hi) / 2) | 1, hi};
+  int tracked = 0;
+  for (int c = 0; c < 3; ++c) {
+    if (c > 0 && classes[c] == classes[c - 1]) continue;
+    int k = 0;
+    for (int i = 0; i < n; ++i)
+      if (moving_window_[i] == classes[c]) {
+        class_index_[k] = i;
+        class_from_[k++] = moving_from_[std::size_t(i)];
+      }
+    if (k == 0) continue;
+    tracked += track(a, b, class_from_, k, class_to_, class_ok_, config_.moving_min_eigen_threshold, classes[c]);
+    for (int j = 0; j < k; ++j) {
+      to[class_index_[j]] = class_to_[j];
+      ok[class_index_[j]] = class_ok_[j];
+    }
+  }
+  return tracked;
+}
+
 void MotionDetector::detect_moving(double dt_s, MotionDiagnostics* d, MotionDetections* out) {
   find_candidates(d);
   const int n = static_cast<int>(moving_from_.size());
   if (n == 0) return;
-  // b.ii: L_t by LK on the appearance images F_{t-1} -> F_t.
+  link_changed_cells();
+  measure_regions();
+  for (int i = 0; i < n; ++i) moving_window_[i] = window_for(moving_from_[std::size_t(i)]);
+  // b.ii: L_t by LK on the appearance images F_{t-1} -> F_t (and, for the
+  // two-interval test, F_{t-1} -> F_{t-2}).
   moving_to_.resize(std::size_t(n));
-  d->candidates_tracked = track(pyramids_[1 - newest_pyramid_], pyramids_[newest_pyramid_], moving_from_.data(), n,
-                                moving_to_.data(), moving_ok_, config_.moving_min_eigen_threshold,
-                                config_.moving_lk_window_px);
-  prune(g_t_, moving_from_.data(), moving_to_.data(), moving_ok_, n);
+  d->candidates_tracked = track_moving(n, pyramid_at(1), pyramid_at(0), moving_to_.data(), moving_ok_);
+  const bool two = config_.two_interval_difference && invert_homography(g_tm1_, &g_back_);
+  if (two) d->candidates_back_tracked = track_moving(n, pyramid_at(1), pyramid_at(2), moving_back_, moving_back_ok_);
+  prune(g_t_, moving_from_.data(), moving_to_.data(), moving_ok_, n, two);
   d->moving_points = static_cast<int>(kept_from_.size());
   cluster(true, dt_s, d, out);
 }
 
-// b.iii: pruning, ||D_t||^2 = ||g_t - L_t||^2 > T.
+// b.iii: pruning, ||D_t||^2 = ||g_t - L_t||^2 > T; with two_interval, the
+// displacement over t-2 .. t against 2 T where the backward track exists
+// (MotionDetectorConfig::two_interval_difference). The kept residual is
+// the mean per interval.
 void MotionDetector::prune(const Homography& g_t, const Point2f* from, const Point2f* to, const std::uint8_t* ok,
-                           int n) {
+                           int n, bool two_interval) {
   kept_from_.clear();
   kept_to_.clear();
+  const float t = static_cast<float>(config_.motion_difference_threshold_px2);
   for (int i = 0; i < n; ++i) {
     if (ok != nullptr && ok[i] == 0) continue;
     const Point2f& p = from[i];
     const Point2f& l = to[i];
     const Point2f g = apply_homography(g_t, p);
-    const float d2 = distance_squared(g, l);
-    if (!(d2 > static_cast<float>(config_.motion_difference_threshold_px2))) continue;
+    float rx = l.x - g.x, ry = l.y - g.y;
+    float d2 = rx * rx + ry * ry;
+    if (two_interval && moving_back_ok_[i] != 0) {
+      const Point2f gb = apply_homography(g_back_, p);
+      const float bx = moving_back_[i].x - gb.x, by = moving_back_[i].y - gb.y;
+      if (!(rx * -bx + ry * -by > 0.0f)) continue;  // the two intervals disagree
+      rx = 0.5f * (rx - bx);
+      ry = 0.5f * (ry - by);
+      // ||D2||^2 = 4 |mean|^2 against ratio * T.
+      d2 = 4.0f * (rx * rx + ry * ry) / static_cast<float>(config_.two_interval_variance_ratio);
+    }
+    if (!(d2 > t)) continue;
     const std::size_t k = kept_from_.size();
     if (!kept_from_.push_back(p)) break;
     kept_to_.push_back(l);
-    kept_residual_x_[k] = l.x - g.x;
-    kept_residual_y_[k] = l.y - g.y;
+    kept_residual_x_[k] = rx;
+    kept_residual_y_[k] = ry;
     kept_difference_[k] = std::sqrt(d2);
   }
 }
@@ -450,21 +538,28 @@ int MotionDetector::prune_and_cluster(Span<const Point2f> from, Span<const Point
   const int n = static_cast<int>(std::min<std::size_t>(from.size(), std::size_t(cap::kMaxMovingPoints)));
   d->candidates = static_cast<int>(from.size());
   d->candidates_dropped = static_cast<int>(from.size()) - n;
-  prune(g_t, from.data(), to.data(), nullptr, n);
+  prune(g_t, from.data(), to.data(), nullptr, n, false);
   d->moving_points = static_cast<int>(kept_from_.size());
   cluster(false, dt_s, d, out);
   d->status = MotionFrameStatus::kOk;
   return static_cast<int>(out->size());
 }
 
+// Clustering (in F_{t-1}): the kept points joined into clusters, their
+// sums, then one box per cluster that passes the tests.
 void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d, MotionDetections* out) {
   const int m = static_cast<int>(kept_from_.size());
   if (m == 0) return;
-  // Clustering (in F_{t-1}). Two kept points are in one cluster when they
-  // are closer than the link distance, or when they lie on one connected
-  // region of changed cells of B (8-connected): the region is the object's
-  // silhouette in B, so its points belong together however far apart.
-  if (use_regions) link_changed_cells();
+  link_points(use_regions, m);
+  sum_clusters(use_regions, m);
+  emit_clusters(m, dt_s, d, out);
+}
+
+// Two kept points are in one cluster when they are closer than the link
+// distance, or when they lie on one connected region of changed cells of B
+// (8-connected, link_changed_cells): the region is the object's silhouette
+// in B, so its points belong together however far apart.
+void MotionDetector::link_points(bool use_regions, int m) {
   for (int i = 0; i < m; ++i) parent_[i] = i;
   auto unite = [&](int i, int j) {
     const int ri = find_root(parent_, i), rj = find_root(parent_, j);
@@ -484,14 +579,18 @@ void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d
     else
       unite(first, i);
   }
-  // Per-cluster sums, indexed by the root point.
+}
+
+// Per-cluster sums, indexed by the root point; boxes grow to the changed
+// cells of their regions (pixel centres of the cell's first and last
+// pixel), and the region marks are cleared on the way.
+void MotionDetector::sum_clusters(bool use_regions, int m) {
   ClusterSum* sums = sums_;
   for (int i = 0; i < m; ++i) sums[i].count = 0;
   for (int i = 0; i < m; ++i) {
-    const int r = find_root(parent_, i);
     const Point2f& p = kept_from_[std::size_t(i)];
     const Point2f& l = kept_to_[std::size_t(i)];
-    ClusterSum& s = sums[r];
+    ClusterSum& s = sums[find_root(parent_, i)];
     if (s.count == 0) s = ClusterSum{0, p.x, p.y, p.x, p.y, 0, 0, 0, 0, 0};
     ++s.count;
     s.min_x = std::min(s.min_x, p.x);
@@ -504,14 +603,11 @@ void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d
     s.ry += kept_residual_y_[i];
     s.diff += kept_difference_[i];
   }
-  // Boxes grow to the changed cells of their regions (pixel centres of the
-  // cell's first and last pixel); the region marks are cleared on the way.
   const float last = static_cast<float>(cell_px_ - 1);
   const float cell_step = static_cast<float>(cell_px_);
   for (int g = 0; use_regions && g < grid_w_ * grid_h_; ++g) {
     if (cell_parent_[std::size_t(g)] < 0) continue;
-    const int root = find_root(cell_parent_.data(), g);
-    const int first = region_point_[std::size_t(root)];
+    const int first = region_point_[std::size_t(find_root(cell_parent_.data(), g))];
     if (first < 0) continue;
     ClusterSum& s = sums[find_root(parent_, first)];
     const float x = static_cast<float>(g % grid_w_) * cell_step, y = static_cast<float>(g / grid_w_) * cell_step;
@@ -522,7 +618,12 @@ void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d
   }
   for (int i = 0; i < m; ++i)
     if (point_region_[i] >= 0) region_point_[std::size_t(point_region_[i])] = -1;
-  // Keep the largest clusters that fit (ties: lowest root index).
+}
+
+// The largest clusters that fit (ties: lowest root index), each tested for
+// coherent motion and thickness, then boxed in F_t and input pixels.
+void MotionDetector::emit_clusters(int m, double dt_s, MotionDiagnostics* d, MotionDetections* out) {
+  const ClusterSum* sums = sums_;
   int* roots = roots_;
   int root_count = 0;
   for (int i = 0; i < m; ++i)
@@ -550,10 +651,9 @@ void MotionDetector::cluster(bool use_regions, double dt_s, MotionDiagnostics* d
     }
     // From F_{t-1} to F_t by the cluster's mean LK motion; pixel centres at
     // integers, so a box spanning pixels x0..x1 is [x0 - 1/2, x1 + 1/2].
-    const float mx = s.dx * inv, my = s.dy * inv;
-    MotionDetection det;
     // Then to the input's pixels: level-l pixel x is input pixel 2^l x (pyrDown).
-    const float scale = b_scale_;
+    const float mx = s.dx * inv, my = s.dy * inv, scale = b_scale_;
+    MotionDetection det;
     det.x_px = (bx0 - 0.5f + mx) * scale;
     det.y_px = (by0 - 0.5f + my) * scale;
     det.w_px = (bx1 - bx0 + 1.0f) * scale;
@@ -620,7 +720,7 @@ MotionFrameStatus MotionDetector::process(const GreyImageView& frame, double t_s
     const std::uint8_t* src = b_level_ == 0 ? frame.row(y) : reduced.ptr<std::uint8_t>(y);
     std::memcpy(slot.row(y), src, std::size_t(b_width_px_));
   }
-  newest_pyramid_ = 1 - newest_pyramid_;
+  newest_pyramid_ = (newest_pyramid_ + 1) % kFrames;
   {
     ForeignCallScope scope(observer);
     build_pyramid(slot.view(), &pyramids_[newest_pyramid_]);

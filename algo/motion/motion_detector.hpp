@@ -135,6 +135,16 @@ struct MotionDetectorConfig {
   // recall 0.644 -> 0.696) but track walkers' limbs and clothing noisily
   // (vtest_a precision 0.861 -> 0.769); the background's window is kept.
   int moving_lk_window_px = 15;
+  // The window of a point on B is sized to the changed region of B it lies
+  // on: its shorter side (px), rounded down to 7, 11 or 15 px and never
+  // under this. A 12 x 5 px drone moving 1-2 px a frame has a changed
+  // region about 8 px on its shorter side, so its points get a 7 px window
+  // that is mostly object, where the 15 px window was mostly background
+  // and LK followed the background (the residual vanished). A walker keeps
+  // a window as wide as its body (docs/moving-obstacles.md, "Window sized
+  // to the region"). 7 px: the smallest window whose 49 gradients still
+  // give LK a well-conditioned 2x2 system on a textured object.
+  int moving_lk_min_window_px = 7;
   // --- b.iii: pruning by motion difference. ---
   // T in ||g_t - L_t||^2 > T (px^2 per frame^2, in pixels of the
   // processing level). sqrt(T) = 1 px/frame is
@@ -143,6 +153,29 @@ struct MotionDetectorConfig {
   // while a walker (1-3 px/frame at 320 px and 30 Hz) stays. T = 0.5
   // trades 4 points of precision for 2 of recall on vtest_a.
   double motion_difference_threshold_px2 = 1.0;
+  // b.iii over two frame intervals. Each point P_{t-1} on B is also tracked
+  // back into F_{t-2}, and its own displacement from t-2 to t is
+  // D2 = (L_t - g_t) - (L_{t-2} - g_{t-2}), g_{t-2} = G_{t-1}^-1 P_{t-1}:
+  // twice the one-interval displacement for an object moving at constant
+  // velocity over 2/30 s, while the noise of two independent LK tracks adds
+  // only in variance (2 sigma^2). The same false-alarm probability as the
+  // one-interval test ||D_t||^2 > T is then ||D2||^2 > 2 T, which keeps an
+  // object moving sqrt(T / 2) = 0.71 px a frame instead of 1 px. Both
+  // intervals must also move the same way (r_f . -r_b > 0): a constant
+  // velocity model over two frames (seed 001, III.2), which residue of
+  // misregistered edges (random directions) passes only half the time. A
+  // point whose backward track fails (occlusion, image border) falls back
+  // to the one-interval test.
+  bool two_interval_difference = true;
+  // The variance of ||D2||^2 against that of ||D_t||^2 for a background
+  // point: 2 (1 + rho), rho the correlation of the LK errors of the two
+  // intervals. rho = 0 (independent errors, 2) keeps objects down to
+  // sqrt(T / 2) px a frame; rho = 1 (an error that repeats, e.g. LK sliding
+  // along the same edge both ways, 4) keeps the one-interval speed
+  // threshold sqrt(T) and spends the gain on precision. Chosen by
+  // leave-one-sequence-out over the seeds and vtest_a
+  // (docs/moving-obstacles.md, "Scores over seeds").
+  double two_interval_variance_ratio = 2.0;
   // --- clustering and boxes. ---
   // Two kept points are in the same cluster when closer than this fraction
   // of the width (3 px at 320, under the candidate spacing): points are
@@ -217,6 +250,7 @@ struct MotionDiagnostics {
   int clusters_incoherent = 0; // mean residual under min_cluster_mean_residual_px
   int clusters_thin = 0;       // shorter side under min_cluster_side_cells
   int changed_pixels = 0;      // of B_{t-1} above b_threshold
+  int candidates_back_tracked = 0;  // also tracked back into F_{t-2} (two-interval test)
 };
 
 class MotionDetector {
@@ -296,8 +330,16 @@ class MotionDetector {
   void link_changed_cells();
   int region_of(const Point2f& p);
   void detect_moving(double dt_s, MotionDiagnostics* d, MotionDetections* out);
-  void prune(const Homography& g_t, const Point2f* from, const Point2f* to, const std::uint8_t* ok, int n);
+  void prune(const Homography& g_t, const Point2f* from, const Point2f* to, const std::uint8_t* ok, int n,
+             bool two_interval);
+  void measure_regions();
+  int window_for(const Point2f& p) const;
+  int track_moving(int n, const Pyramid& a, const Pyramid& b, Point2f* to, std::uint8_t* ok);
   void cluster(bool use_regions, double dt_s, MotionDiagnostics* d, MotionDetections* out);
+  void link_points(bool use_regions, int m);
+  void sum_clusters(bool use_regions, int m);
+  void emit_clusters(int m, double dt_s, MotionDiagnostics* d, MotionDetections* out);
+  const Pyramid& pyramid_at(int age) const { return pyramids_[(newest_pyramid_ - age + kFrames) % kFrames]; }
   GreyImageView frame_view(int age) const;
   // 0: F_t, 1: F_{t-1}, 2: F_{t-2}
 
@@ -313,10 +355,12 @@ class MotionDetector {
   int grid_w_ = 0, grid_h_ = 0, min_changed_per_cell_ = 1;
   Span<int> cell_parent_;   // per cell of B: union-find parent, -1 when unchanged (arena)
   Span<int> region_point_;  // per root cell: the first kept point on that region, else -1 (arena)
+  Span<int> region_short_px_;  // per root cell: the region's shorter side (px), from measure_regions (arena)
+  Span<int> region_extent_;    // per root cell: min gx, max gx, min gy, max gy (arena scratch)
   int point_region_[cap::kMaxMovingPoints] = {};
 
   MutableGreyImage frames_[kFrames]{};
-  Pyramid pyramids_[2];  // LK pyramids of F_{t-1} and F_t at the processing level
+  Pyramid pyramids_[kFrames];  // LK pyramids of F_t, F_{t-1}, F_{t-2} at the processing level (pyramid_at)
   Pyramid down_;         // the input reduced to the processing level (used when it is above 0)
   int newest_ = -1;        // index of F_t in frames_
   int newest_pyramid_ = 0;
@@ -343,6 +387,15 @@ class MotionDetector {
 
   MovingPoints moving_from_, moving_to_;
   std::uint8_t moving_ok_[cap::kMaxMovingPoints] = {};
+  Point2f moving_back_[cap::kMaxMovingPoints] = {};  // L_{t-2}: P_{t-1} tracked back into F_{t-2}
+  std::uint8_t moving_back_ok_[cap::kMaxMovingPoints] = {};
+  Homography g_back_;  // G_{t-1}^-1: F_{t-1} -> F_{t-2}
+  bool have_g_back_ = false;
+  // Per-window-class gather scratch for LK on the points on B.
+  Point2f class_from_[cap::kMaxMovingPoints] = {}, class_to_[cap::kMaxMovingPoints] = {};
+  std::uint8_t class_ok_[cap::kMaxMovingPoints] = {};
+  int class_index_[cap::kMaxMovingPoints] = {};
+  int moving_window_[cap::kMaxMovingPoints] = {};
   // Kept points (after pruning) and their union-find parents.
   MovingPoints kept_from_, kept_to_;
   float kept_residual_x_[cap::kMaxMovingPoints] = {}, kept_residual_y_[cap::kMaxMovingPoints] = {};
