@@ -6,11 +6,14 @@
 #
 #   host_sim/motion_seeds.sh [--seeds "1 2 3 4 5"] [--sequences N] [--textures DATA_DIR]
 #                            [--out DIR] [--bin loom_sim] [--static] [--jobs 2]
+#                            [--eval-options "--two-interval 0 --lk-min-window-px 15"]
 #
 # --textures DATA_DIR: the folder whose textures/ the renderer reads; an empty
 # folder gives the procedural textures. Default ../shared/data.
 # --static also renders and replays the static-scene variant of each seed
 # (confirmed track ids over a scene with no mover; target 0).
+# --eval-options: passed to loom_sim motion-eval (detector switches, to score
+# one change at a time).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 seeds="1 2 3 4 5"
@@ -20,6 +23,7 @@ out="${TMPDIR:-/tmp}/loom_motion_seeds"
 bin="$here/build/release/bin/loom_sim"
 static=0
 jobs=2
+eval_options=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds="$2"; shift 2 ;;
@@ -29,6 +33,7 @@ while [ $# -gt 0 ]; do
     --bin) bin="$2"; shift 2 ;;
     --static) static=1; shift ;;
     --jobs) jobs="$2"; shift 2 ;;
+    --eval-options) eval_options="$2"; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -37,10 +42,10 @@ mkdir -p "$out"
 one_seed() {
   local s="$1"
   "$bin" intruders --seed "$s" --sequences "$sequences" --data "$data" --out "$out/set_$s" > /dev/null
-  "$bin" motion-eval --recording "$out/set_$s" --out "$out/eval_$s" > "$out/eval_$s.log"
+  "$bin" motion-eval $eval_options --recording "$out/set_$s" --out "$out/eval_$s" > "$out/eval_$s.log"
   if [ "$static" = 1 ]; then
     "$bin" intruders --seed "$s" --sequences 6 --static --data "$data" --out "$out/static_$s" > /dev/null
-    "$bin" motion-eval --recording "$out/static_$s" --out "$out/static_eval_$s" > "$out/static_eval_$s.log"
+    "$bin" motion-eval $eval_options --recording "$out/static_$s" --out "$out/static_eval_$s" > "$out/static_eval_$s.log"
   fi
 }
 
@@ -70,7 +75,7 @@ awk 'NF == 4 { n++; for (i = 1; i <= 4; i++) { s[i] += $i; if (n == 1 || $i < w[
 
 vtest="$here/../shared/data/moving/vtest_a"
 if [ -f "$vtest/truth.csv" ]; then
-  "$bin" motion-eval --recording "$vtest" --out "$out/vtest_a" > /dev/null 2>&1 || true
+  "$bin" motion-eval $eval_options --recording "$vtest" --out "$out/vtest_a" > /dev/null 2>&1 || true
   if [ -f "$here/../shared/tools/score_tracks.py" ]; then
     echo "vtest_a (score_tracks.py, lenient): $(python3 "$here/../shared/tools/score_tracks.py" "$vtest/truth.csv" "$out/vtest_a/tracks.csv" | tail -1)"
   fi

@@ -160,7 +160,7 @@ int run_motion_eval_scoring(const std::string& recording_dir, const std::string&
 
 int run_motion_eval_command(const CliArgs& args) {
   static const char* const kKnown[] = {"--recording", "--out", "--iou-threshold", "--min-size-px", "--max-gap-frames",
-                                       "--fps", "--score-only", nullptr};
+                                       "--fps", "--score-only", "--two-interval", "--lk-min-window-px", nullptr};
   const std::string unknown = args.first_unknown(kKnown);
   const std::string recording = args.get("--recording", "");
   const std::string out = args.get("--out", "");
@@ -191,6 +191,12 @@ int run_motion_eval_command(const CliArgs& args) {
       options.write_pictures = false;
       options.report = nullptr;
       options.frame_rate_hz = args.get_double("--fps", options.frame_rate_hz);
+      // Detector switches for scoring one change at a time (docs/moving-obstacles.md,
+      // "Scores over seeds"): --two-interval 0|1, --lk-min-window-px N (15: one 15 px window).
+      options.motion.two_interval_difference =
+          args.get_double("--two-interval", options.motion.two_interval_difference ? 1 : 0) != 0;
+      options.motion.moving_lk_min_window_px =
+          static_cast<int>(args.get_double("--lk-min-window-px", options.motion.moving_lk_min_window_px));
       ReplaySummary summary;
       std::string error;
       if (!run_replay(options, &summary, &error)) {

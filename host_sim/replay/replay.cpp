@@ -26,6 +26,7 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
   config.width_px = camera.width_px();
   config.height_px = camera.height_px();
   config.detector = options.detector;
+  config.motion = options.motion;
   config.camera_rate_hz = options.frame_rate_hz;
   config.tick_budget_us = options.tick_budget_us;
   if (camera.has_timestamps() && camera.frame_count() > 1) {

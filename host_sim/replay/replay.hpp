@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "algo/expansion/expansion_detector_config.hpp"
+#include "algo/motion/motion_detector.hpp"
 
 namespace loom::host {
 
@@ -22,6 +23,7 @@ struct ReplayOptions {
   // 0 replays the flight rule of one camera period per tick.
   std::int64_t tick_budget_us = 10'000'000;
   ExpansionDetectorConfig detector{};
+  MotionDetectorConfig motion{};  // the motion task's detector (AppConfig::motion)
   std::FILE* report = stdout;   // memory map, budget report, summary; nullptr for none
 };
 
