@@ -530,8 +530,16 @@ bool IntruderScene::render(int frame_index, const MutableGreyImage& out, Intrude
       if (d.y > kMinRayComponent && backdrop_cover < 1.0) {
         const double t = (sequence_.ground_y_m - eye.y) / d.y;
         t_background = std::min(t_background, t);
-        // Geometric mean of the pixel's footprint across and along the ray.
-        const double footprint_m = t * length2 * inv_f / std::sqrt(d.y * std::sqrt(length2));
+        // The pixel's footprint along the ray, its longer side on the ground
+        // (t |d| / f across, that over d.y / |d| along). A camera's pixel
+        // integrates the whole footprint; an isotropic mip level chosen by
+        // the geometric mean of the two sides under-filters the ground along
+        // the ray by sqrt(|d| / d.y), ten times a few pixels under the
+        // horizon, and the minified pattern there aliases and shimmers from
+        // frame to frame (moving change a detector rightly reports: the
+        // confirmed false tracks of the static scenes with procedural
+        // textures). The longer side never aliases; it blurs across the ray.
+        const double footprint_m = t * length2 * inv_f / d.y;
         const double on_ground = ground.sample((eye.x + t * d.x) * ground_texels_per_m / ground.width_px(),
                                                (eye.z + t * d.z) * ground_texels_per_m / ground.height_px(),
                                                footprint_m * ground_texels_per_m, TextureWrap::kMirror);
