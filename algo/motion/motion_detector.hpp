@@ -165,8 +165,11 @@ struct MotionDetectorConfig {
   // velocity model over two frames (seed 001, III.2), which residue of
   // misregistered edges (random directions) passes only half the time. A
   // point whose backward track fails (occlusion, image border) falls back
-  // to the one-interval test.
-  bool two_interval_difference = true;
+  // to the one-interval test. Off by default: alone it raised recall on
+  // every seed but lowered the worst seed's precision (photo 0.721 -> 0.669)
+  // and MOTA (0.379 -> 0.353) against the one-interval test
+  // (docs/moving-obstacles.md, "Scores over seeds"); the code is kept.
+  bool two_interval_difference = false;
   // The variance of ||D2||^2 against that of ||D_t||^2 for a background
   // point: 2 (1 + rho), rho the correlation of the LK errors of the two
   // intervals. rho = 0 (independent errors, 2) keeps objects down to
