@@ -39,20 +39,22 @@ constexpr double kMotaTarget = 0.7;
 constexpr std::uint32_t kSeeds[] = {1, 2, 3, 4, 5};
 constexpr int kSequencesPerSeed = 4;        // of each seed's set (360 frames)
 constexpr int kStaticSequencesPerSeed = 2;  // 180 frames a seed, 900 in all
-// The worst seed reached here over both texture sources (photo: recall
-// 0.646, precision 0.706, MOTA 0.352, continuity 0.643; procedural: 0.616,
-// 0.617, 0.209, 0.400), minus a margin of about 0.03.
-constexpr double kSizedRecallFloor = 0.58;
-constexpr double kSizedPrecisionFloor = 0.58;
-constexpr double kMotaFloor = 0.18;
-constexpr double kContinuityFloor = 0.37;
-// Confirmed track ids over all the static scenes of one texture source
-// (the target is none). Reached: photo 6 (all on seed 2), procedural 32 --
-// a REGRESSION of this branch's detector on the procedural textures (4
-// before on seed 1 alone, 13 now), not acceptable for a merge; recorded so
-// that it cannot grow unseen (docs/moving-obstacles.md, "Scores over seeds").
-constexpr int kStaticFalseTracksMaxPhoto = 6;
-constexpr int kStaticFalseTracksMaxProcedural = 32;
+// The worst seed reached here over both texture sources with the defaults
+// (two_interval_difference off, moving_lk_min_window_px 7; photo: sized
+// recall 0.585, precision 0.812, MOTA 0.427, continuity 0.500; procedural:
+// 0.636, 0.853, 0.489, 0.556), minus a margin of about 0.03. The targets
+// (0.8 / 0.9 / 0.7) are missed on every one of them.
+constexpr double kSizedRecallFloor = 0.55;
+constexpr double kSizedPrecisionFloor = 0.78;
+constexpr double kMotaFloor = 0.39;
+constexpr double kContinuityFloor = 0.47;
+// Confirmed track ids over all the static scenes of one texture source.
+// Target: none -- reached with both sources (0 and 0 over 900 frames each)
+// since the renderer filters the ground by the pixel's footprint along the
+// ray (the aliasing minified ground under the horizon made the procedural
+// textures' false tracks; docs/moving-obstacles.md, "Scores over seeds").
+constexpr int kStaticFalseTracksMaxPhoto = 0;
+constexpr int kStaticFalseTracksMaxProcedural = 0;
 
 struct SetRun {
   loom::host::TrackScore score;
