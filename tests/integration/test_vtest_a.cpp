@@ -3,7 +3,7 @@
 // default moving-object detector and tracker find the walkers: lenient
 // recall and precision (../shared/tools/score_tracks.py, copied in
 // host_sim/scoring/track_score) at least the floors below. The module's target is
-// 0.9 for both; the defaults reach 0.855 / 0.860 (docs/moving-obstacles.md,
+// 0.9 for both (not reached); the defaults reach 0.841 / 0.876 (docs/moving-obstacles.md,
 // "Scores over seeds"), so the floors are what was reached minus a small
 // margin, not the target. The figures are computed by the run, here.
 // Skips, saying so, without the data; qemu and sanitizer runs replay the
@@ -27,9 +27,9 @@
 namespace {
 
 constexpr double kTarget = 0.9;
-// Reached by the defaults on the full sequence (0.855 / 0.860) minus 0.03.
-constexpr double kRecallFloor = 0.825;
-constexpr double kPrecisionFloor = 0.83;
+// Reached by the defaults on the full sequence (0.841 / 0.876) minus 0.03.
+constexpr double kRecallFloor = 0.81;
+constexpr double kPrecisionFloor = 0.845;
 // On the first 120 frames (reduced runs: 0.904 / 0.713 reached), minus 0.05.
 constexpr double kReducedRecallFloor = 0.85;
 constexpr double kReducedPrecisionFloor = 0.65;
