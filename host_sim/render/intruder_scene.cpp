@@ -509,8 +509,16 @@ double IntruderScene::background_along(const FrameRays& f, const Vec3& d, double
   if (d.y > kMinRayComponent && backdrop_cover < 1.0) {
     const double t = (sequence_.ground_y_m - eye.y) / d.y;
     *t_background = std::min(*t_background, t);
-    // Geometric mean of the pixel's footprint across and along the ray.
-    const double footprint_m = t * length2 * f.inv_f / std::sqrt(d.y * std::sqrt(length2));
+    // The pixel's footprint along the ray, its longer side on the ground
+    // (t |d| / f across, that over d.y / |d| along). A camera's pixel
+    // integrates the whole footprint; an isotropic mip level chosen by the
+    // geometric mean of the two sides under-filters the ground along the ray
+    // by sqrt(|d| / d.y), ten times a few pixels under the horizon, and the
+    // minified pattern there aliases and shimmers from frame to frame
+    // (moving change a detector rightly reports: the confirmed false tracks
+    // of the static scenes with procedural textures). The longer side never
+    // aliases; it blurs across the ray.
+    const double footprint_m = t * length2 * f.inv_f / d.y;
     const double on_ground = ground.sample((eye.x + t * d.x) * f.ground_texels_per_m / ground.width_px(),
                                            (eye.z + t * d.z) * f.ground_texels_per_m / ground.height_px(),
                                            footprint_m * f.ground_texels_per_m, TextureWrap::kMirror);

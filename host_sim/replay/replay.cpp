@@ -20,6 +20,7 @@ fw::AppConfig replay_app_config(const ReplayOptions& options, const hal::sim::Re
   config.width_px = camera.width_px();
   config.height_px = camera.height_px();
   config.detector = options.detector;
+  config.motion = options.motion;
   config.camera_rate_hz = options.frame_rate_hz;
   config.tick_budget_us = options.tick_budget_us;
   config.motion_enabled = options.motion_enabled;

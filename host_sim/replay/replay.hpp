@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "algo/expansion/expansion_detector_config.hpp"
+#include "algo/motion/motion_detector.hpp"
 
 namespace loom::host {
 
@@ -26,6 +27,7 @@ struct ReplayOptions {
   // Off, their rows stay in the timetable and do nothing; the frontal
   // detector's result (detections.csv) does not depend on them.
   bool motion_enabled = true;
+  MotionDetectorConfig motion{};  // the motion task's detector (AppConfig::motion)
   std::FILE* report = stdout;   // memory map, budget report, summary; nullptr for none
 };
 
