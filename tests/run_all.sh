@@ -3,6 +3,7 @@
 # tests.
 #   1. dependencies (only what is missing)
 #   2. host-release: configure, build, ctest
+#      and its ctest again with LOOM_DATA_DIR at an empty folder (no ../shared)
 #   3. host-debug (AddressSanitizer + UndefinedBehaviorSanitizer): configure, build, ctest
 #   4. aarch64 cross build, tests under qemu-user (toolchains/cross_test.sh)
 # Exits non-zero if any stage fails; later stages still run so that one CI run
@@ -59,6 +60,12 @@ if ! stage "dependencies" bash toolchains/install_deps.sh; then
 fi
 
 host_preset host-release
+# The same binaries as a clone without ../shared would run them: data tests
+# skip, rendered tests use procedural textures (tests/support/data_dir.hpp).
+no_shared_dir="$(mktemp -d)"
+stage "host-release: ctest without ../shared" env LOOM_DATA_DIR="$no_shared_dir" \
+  ctest --preset host-release -j "$jobs" --no-tests=error || true
+rmdir "$no_shared_dir" 2>/dev/null || true
 host_preset host-debug
 
 if [[ "${LOOM_SKIP_CROSS:-0}" == "1" ]]; then
