@@ -236,9 +236,9 @@ void peel_consensus_sets(const ExpansionDetectorConfig& config, float roi_width_
     st.model = r.model;
     st.has_model = true;
     model_noise(model, scratch, &st);
-    // The similarity's own fixed point, until in_path_centre removes the rotation.
+    // The similarity's own fixed point, until in_path_centre removes the
+    // rotation; whether the set is in the path is decided when it is judged.
     st.has_centre = r.model.fixed_point(&st.centre);
-    st.centre_on_set = st.has_centre && centre_on_box(st.centre, st.box, 0.0f, 0.0);
     scratch->sets.push_back(st);
   }
 }
