@@ -1,11 +1,13 @@
 #include "host_sim/app/bench.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <vector>
 
 #include "algo/expansion/expansion_detector.hpp"
 #include "firmware/heap_tuning.hpp"
+#include "host_sim/app/bench_pipeline.hpp"
 #include "hal/sim/host_clock.hpp"
 #include "host_sim/render/approach_scene.hpp"
 #include "host_sim/scoring/sequence_eval.hpp"
@@ -165,6 +167,20 @@ int run_bench(const BenchOptions& o) {
   std::printf("\ndefault_vs_paper_640=%.3f fastest=%s fastest_vs_paper_640=%.3f\n",
               paper640 > 0 ? t640[0].ms.median / paper640 : 0, modes[fastest].name,
               paper640 > 0 ? t640[fastest].ms.median / paper640 : 0);
+
+  PipelineBenchOptions po;
+  po.data_dir = o.data_dir;
+  po.frame_rate_hz = o.frame_rate_hz;
+  po.rendered_frames = o.synthetic_frames;
+  std::vector<PipelineBenchRow> rows;
+  if (!run_pipeline_bench(po, &rows)) return 1;
+  // For scripts: the default mode's worst set (largest median) at 640x480.
+  const PipelineBenchRow* worst = nullptr;
+  for (const PipelineBenchRow& r : rows)
+    if (r.mode == "default" && (worst == nullptr || r.frame_median_ms > worst->frame_median_ms)) worst = &r;
+  if (worst != nullptr)
+    std::printf("pipeline_640_worst_set=\"%s\" median_ms=%.2f p90_ms=%.2f tick_overruns=%u ticks=%u\n",
+                worst->set.c_str(), worst->frame_median_ms, worst->frame_p90_ms, worst->tick_overruns, worst->ticks);
   return 0;
 }
 

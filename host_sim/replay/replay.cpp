@@ -46,6 +46,7 @@ void report_startup(const fw::AppConfig& config, const fw::DetectionApp& app, st
 // Per-frame task times (host timer) for the median / p90 report.
 struct FrameTimes {
   std::vector<double> detect_ms, motion_track_ms;
+  std::vector<double> frame_ms;  // the whole tick (capture .. log) of each frame detect ran on
 };
 
 // Ticks the app one camera period at a time to the end of the recording
@@ -61,10 +62,12 @@ FrameTimes run_frames(const ReplayOptions& options, std::int64_t period_us, hal:
   while (!app->end_of_stream() && (frame_limit == 0 || app->counters().frames_captured < frame_limit)) {
     const std::uint32_t runs_before = detect_task >= 0 ? scheduler.task_stats(std::size_t(detect_task)).runs : 0;
     const std::uint32_t frames_before = app->counters().motion_frames;
-    app->tick();
+    const fw::TickResult tick = app->tick();
     schedule_clock->advance_us(period_us);
-    if (detect_task >= 0 && scheduler.task_stats(std::size_t(detect_task)).runs != runs_before)
+    if (detect_task >= 0 && scheduler.task_stats(std::size_t(detect_task)).runs != runs_before) {
       times.detect_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(detect_task)).last_time_us));
+      times.frame_ms.push_back(1e-3 * double(tick.tick_time_us));
+    }
     if (motion_task >= 0 && track_task >= 0 && app->counters().motion_frames != frames_before)
       times.motion_track_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(motion_task)).last_time_us +
                                                     scheduler.task_stats(std::size_t(track_task)).last_time_us));
@@ -75,6 +78,9 @@ FrameTimes run_frames(const ReplayOptions& options, std::int64_t period_us, hal:
 void summarise_times(const FrameTimes& times, ReplaySummary* summary) {
   summary->detect_median_ms = quantile_of(times.detect_ms, 0.5);
   summary->detect_p90_ms = quantile_of(times.detect_ms, 0.9);
+  summary->frame_median_ms = quantile_of(times.frame_ms, 0.5);
+  summary->frame_p90_ms = quantile_of(times.frame_ms, 0.9);
+  summary->frame_max_ms = times.frame_ms.empty() ? 0.0 : *std::max_element(times.frame_ms.begin(), times.frame_ms.end());
   summary->motion_track_ms = times.motion_track_ms;
   summary->motion_track_median_ms = quantile_of(times.motion_track_ms, 0.5);
   summary->motion_track_p90_ms = quantile_of(times.motion_track_ms, 0.9);
@@ -95,6 +101,8 @@ void summarise_counters(const fw::DetectionApp& app, const CsvDetectionSink& sin
   summary->startup_bytes = fw::DetectionApp::startup_bytes(config);
   const int detect = app.scheduler().find_task("detect");
   summary->detect_overruns = detect >= 0 ? app.scheduler().task_stats(std::size_t(detect)).overruns : 0;
+  summary->ticks = app.scheduler().loop_stats().ticks;
+  summary->tick_overruns = app.scheduler().loop_stats().tick_overruns;
   summary->motion_frames = static_cast<int>(c.motion_frames);
   summary->motion_failures = static_cast<int>(c.motion_failures);
   summary->coasting_held_back = static_cast<int>(c.coasting_held_back);
@@ -117,6 +125,11 @@ void report_replay(const fw::DetectionApp& app, const ReplaySummary& summary, st
                "(%u motion frames, %u without a background model); tracks.csv rows=%d\n",
                summary.detect_median_ms, summary.detect_p90_ms, summary.motion_track_median_ms,
                summary.motion_track_p90_ms, c.motion_frames, c.motion_failures, summary.track_rows);
+  std::fprintf(report,
+               "whole frame (capture .. log, one tick) median %.2f ms p90 %.2f ms max %.2f ms; tick overruns %u of %u "
+               "ticks at the camera period\n",
+               summary.frame_median_ms, summary.frame_p90_ms, summary.frame_max_ms, summary.tick_overruns,
+               summary.ticks);
 }
 
 }  // namespace

@@ -48,6 +48,11 @@ struct ReplaySummary {
   double detect_median_ms = 0, detect_p90_ms = 0;              // the frontal detector's task, host timer
   double motion_track_median_ms = 0, motion_track_p90_ms = 0;  // motion detection + tracking tasks
   unsigned detect_overruns = 0;
+  // The whole per-frame work: the tick that captured, detected, tracked,
+  // decided and logged a frame (host timer), and the ticks longer than the
+  // camera period (Scheduler::loop_stats).
+  double frame_median_ms = 0, frame_p90_ms = 0, frame_max_ms = 0;
+  unsigned ticks = 0, tick_overruns = 0;
   // The moving-obstacle tasks (firmware AppCounters, algo/tracking counters).
   int motion_frames = 0;
   int motion_failures = 0;            // frames without a background model

@@ -1,0 +1,199 @@
+#include "host_sim/app/bench_pipeline.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "hal/sim/pgm_io.hpp"
+#include "host_sim/render/approach_scene.hpp"
+#include "host_sim/replay/replay.hpp"
+
+namespace loom::host {
+
+namespace {
+
+constexpr int kBenchWidth_px = 640;
+constexpr int kBenchHeight_px = 480;
+
+// A temporary recording folder, removed (with its files) when destroyed.
+class TempRecording {
+ public:
+  TempRecording() {
+    char pattern[] = "/tmp/loom-bench-XXXXXX";
+    if (::mkdtemp(pattern) != nullptr) dir_ = pattern;
+  }
+  TempRecording(const TempRecording&) = delete;
+  TempRecording& operator=(const TempRecording&) = delete;
+  ~TempRecording() {
+    if (dir_.empty()) return;
+    for (const std::string& sub : {std::string("/rec"), std::string("/out")}) remove_files(dir_ + sub);
+    ::rmdir(dir_.c_str());
+  }
+  bool ok() const { return !dir_.empty(); }
+  std::string recording() const { return dir_ + "/rec"; }
+  std::string out() const { return dir_ + "/out"; }
+  bool add_frame(int n, const GreyImageView& image) {
+    if (frames_ == 0 && ::mkdir(recording().c_str(), 0755) != 0) return false;
+    char path[512];
+    std::snprintf(path, sizeof path, "%s/frame_%d.pgm", recording().c_str(), n);
+    ++frames_;
+    return hal::sim::write_pgm(path, image) == hal::sim::PgmError::kOk;
+  }
+
+ private:
+  static void remove_files(const std::string& dir) {
+    DIR* d = ::opendir(dir.c_str());
+    if (d == nullptr) return;
+    while (const dirent* e = ::readdir(d)) {
+      const std::string name = e->d_name;
+      if (name == "." || name == "..") continue;
+      const std::string path = dir + "/" + name;
+      struct stat st {};
+      if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+        remove_files(path);
+      } else {
+        ::unlink(path.c_str());
+      }
+    }
+    ::closedir(d);
+    ::rmdir(dir.c_str());
+  }
+
+  std::string dir_;
+  int frames_ = 0;
+};
+
+bool make_rendered_set(const PipelineBenchOptions& o, TempRecording* rec) {
+  ApproachSpec spec;
+  spec.width_px = kBenchWidth_px;
+  spec.height_px = kBenchHeight_px;
+  spec.fps = o.frame_rate_hz;
+  spec.textures_dir = o.data_dir.empty() ? "" : o.data_dir + "/textures";
+  ApproachScene scene;
+  std::string error;
+  if (!scene.init(spec, &error)) {
+    std::fprintf(stderr, "bench: %s\n", error.c_str());
+    return false;
+  }
+  std::vector<std::uint8_t> frame(std::size_t(kBenchWidth_px) * kBenchHeight_px);
+  const MutableGreyImage view{frame.data(), kBenchWidth_px, kBenchHeight_px, kBenchWidth_px};
+  const int n = std::min(o.rendered_frames, scene.frame_count());
+  for (int i = 0; i < n; ++i)
+    if (!scene.render(i, view, nullptr) || !rec->add_frame(i + 1, view.view())) return false;
+  return n > 1;
+}
+
+// vtest_a's frames 1..real_frames enlarged 2x; false when absent or not 320x240.
+bool make_real_set(const PipelineBenchOptions& o, TempRecording* rec) {
+  const std::string dir = o.data_dir + "/moving/vtest_a";
+  std::vector<std::uint8_t> small(std::size_t(kBenchWidth_px / 2) * (kBenchHeight_px / 2));
+  std::vector<std::uint8_t> large(std::size_t(kBenchWidth_px) * kBenchHeight_px);
+  int written = 0;
+  for (int n = 1; n <= o.real_frames; ++n) {
+    char path[1024];
+    std::snprintf(path, sizeof path, "%s/frame_%d.pgm", dir.c_str(), n);
+    MutableGreyImage in{small.data(), kBenchWidth_px / 2, kBenchHeight_px / 2, kBenchWidth_px / 2};
+    if (hal::sim::read_pgm(path, &in) != hal::sim::PgmError::kOk || in.width_px != kBenchWidth_px / 2 ||
+        in.height_px != kBenchHeight_px / 2)
+      break;
+    enlarge_bilinear_2x(small.data(), in.width_px, in.height_px, large.data());
+    if (!rec->add_frame(n, GreyImageView{large.data(), kBenchWidth_px, kBenchHeight_px, kBenchWidth_px})) return false;
+    ++written;
+  }
+  return written > 1;
+}
+
+bool replay_row(const std::string& set, const char* mode, const ExpansionDetectorConfig& detector,
+                const TempRecording& rec, double fps, PipelineBenchRow* row) {
+  ReplayOptions options;
+  options.recording_dir = rec.recording();
+  options.out_dir = rec.out();
+  options.frame_rate_hz = fps;
+  options.write_pictures = false;
+  options.detector = detector;
+  options.report = nullptr;
+  ReplaySummary summary;
+  std::string error;
+  if (!run_replay(options, &summary, &error)) {
+    std::fprintf(stderr, "bench: %s: %s\n", set.c_str(), error.c_str());
+    return false;
+  }
+  row->set = set;
+  row->mode = mode;
+  row->frames = summary.frames;
+  row->frame_median_ms = summary.frame_median_ms;
+  row->frame_p90_ms = summary.frame_p90_ms;
+  row->frame_max_ms = summary.frame_max_ms;
+  row->detect_median_ms = summary.detect_median_ms;
+  row->motion_track_median_ms = summary.motion_track_median_ms;
+  row->tick_overruns = summary.tick_overruns;
+  row->ticks = summary.ticks;
+  return true;
+}
+
+}  // namespace
+
+void enlarge_bilinear_2x(const std::uint8_t* src, int w, int h, std::uint8_t* dst) {
+  const int ow = 2 * w;
+  for (int y = 0; y < 2 * h; ++y) {
+    const double sy = std::min(std::max((y + 0.5) / 2.0 - 0.5, 0.0), double(h - 1));
+    const int y0 = static_cast<int>(sy);
+    const int y1 = std::min(y0 + 1, h - 1);
+    const double fy = sy - y0;
+    for (int x = 0; x < ow; ++x) {
+      const double sx = std::min(std::max((x + 0.5) / 2.0 - 0.5, 0.0), double(w - 1));
+      const int x0 = static_cast<int>(sx);
+      const int x1 = std::min(x0 + 1, w - 1);
+      const double fx = sx - x0;
+      const double top = src[y0 * w + x0] * (1 - fx) + src[y0 * w + x1] * fx;
+      const double bottom = src[y1 * w + x0] * (1 - fx) + src[y1 * w + x1] * fx;
+      dst[y * ow + x] = static_cast<std::uint8_t>(std::lround(top * (1 - fy) + bottom * fy));
+    }
+  }
+}
+
+bool run_pipeline_bench(const PipelineBenchOptions& o, std::vector<PipelineBenchRow>* rows) {
+  std::printf("\nwhole firmware app at %dx%d, one tick per frame (capture, detect, motion, track, decide, log; one "
+              "thread), per-frame time in ms\n",
+              kBenchWidth_px, kBenchHeight_px);
+  std::printf("%-26s %-8s %6s %8s %8s %8s %8s %8s %10s\n", "set", "mode", "frames", "median", "p90", "max", "detect",
+              "mot+trk", "overruns");
+  struct Set {
+    std::string name;
+    TempRecording rec;
+    bool made = false;
+  };
+  Set sets[2];
+  sets[0].name = "rendered approach";
+  if (!sets[0].rec.ok() || !make_rendered_set(o, &sets[0].rec)) {
+    std::fprintf(stderr, "bench: cannot render the 640x480 approach\n");
+    return false;
+  }
+  sets[0].made = true;
+  sets[1].name = "vtest_a enlarged 2x (real)";
+  sets[1].made = !o.data_dir.empty() && sets[1].rec.ok() && make_real_set(o, &sets[1].rec);
+  if (!sets[1].made)
+    std::printf("(no %s/moving/vtest_a: the real-texture set is skipped)\n", o.data_dir.c_str());
+  const struct {
+    const char* name;
+    ExpansionDetectorConfig config;
+  } modes[] = {{"default", ExpansionDetectorConfig{}}, {"paper", ExpansionDetectorConfig::paper()}};
+  for (const Set& s : sets) {
+    if (!s.made) continue;
+    for (const auto& m : modes) {
+      PipelineBenchRow row;
+      if (!replay_row(s.name, m.name, m.config, s.rec, o.frame_rate_hz, &row)) return false;
+      std::printf("%-26s %-8s %6d %8.2f %8.2f %8.2f %8.2f %8.2f %5u of %u\n", row.set.c_str(), row.mode.c_str(),
+                  row.frames, row.frame_median_ms, row.frame_p90_ms, row.frame_max_ms, row.detect_median_ms,
+                  row.motion_track_median_ms, row.tick_overruns, row.ticks);
+      rows->push_back(row);
+    }
+  }
+  return true;
+}
+
+}  // namespace loom::host
