@@ -35,4 +35,19 @@ inline constexpr int kMaxTracks = 32;
 // room is refused and counted (MissionPath::refused_insertions).
 inline constexpr int kMaxMissionWaypoints = 64;
 
+// Closed-loop RRT planning (seed 001, section III.3, Algorithms 1-2;
+// algo/planning/). A tree node holds a simulated trajectory's end state; a
+// full tree stops expanding, keeps its best path so far and counts the event
+// (ExpandReport::tree_full_events). A path is at most kMaxPathNodes
+// reference points, the goal included: nodes that deep are not extended
+// (counted). A trajectory (one edge, or a whole path re-simulated) is at most
+// kMaxTrajectorySamples samples: 51.2 s at the 0.1 s step of
+// VehicleModel::make; a longer one is cut and the edge or path counted as
+// not checked to its end. More obstacles than kMaxPlanningObstacles: the
+// nearest are kept (by clearance now), the rest counted as dropped.
+inline constexpr int kMaxTreeNodes = 256;
+inline constexpr int kMaxPathNodes = 16;
+inline constexpr int kMaxTrajectorySamples = 512;
+inline constexpr int kMaxPlanningObstacles = 16;
+
 }  // namespace loom::cap

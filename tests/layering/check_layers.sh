@@ -15,6 +15,7 @@ allowed_algo() {
     common) echo "common" ;;
     expansion | motion | tracking) echo "common $1" ;;
     avoidance) echo "common expansion tracking avoidance" ;;
+    planning) echo "common avoidance planning" ;;
     *) echo "" ;;
   esac
 }

@@ -1,0 +1,94 @@
+// The constraints of seed 001, section III.3 ("1) Dynamic obstacle should
+// not enter into UAV's safety zone ... 2) Height limits and a geo-fence,
+// must also be enforced"), checked along a simulated trajectory as CL-RRT
+// does (Kuwata et al. 2009: "trajectory-wise checking"), with the seed's
+// "linear motion model to simulate trajectories of dynamic obstacles".
+//
+// Obstacle at time t (s, from the problem's "now"): centre c(t) = c0 + v t
+// (NED m, m/s), radius r_o, and a position standard deviation that grows as
+// the constant-velocity prediction of the tracker (algo/tracking/bearing_ekf.hpp,
+// white acceleration of PSD q) does, one axis, no cross terms:
+//   sigma(t)^2 = sigma0^2 + (sigma_v t)^2 + q t^3 / 3
+// sigma0, sigma_v: the track's position and velocity standard deviations now.
+// Safety zone (the constraint): the vehicle centre p(t) must keep
+//   |p(t) - c(t)| >= R(t) = r_v + margin + r_o + k sigma(t)
+// sigma is applied isotropically (the largest axis' value is the caller's
+// to give): a sphere, not the ellipsoid, which is conservative.
+//
+// Continuous check (not only at samples): between two samples the
+// vehicle's relative position to a linearly moving obstacle is taken linear,
+// r(s) = r0 + s (r1 - r0), s in [0, 1], and the first s with |r(s)| < R is
+// solved from the quadratic (closest_approach, first_entry); R is taken at
+// the later sample (sigma grows, so that is the larger). The vehicle's true
+// path inside a model step is a parabola (constant acceleration): it leaves
+// the chord by at most |v1 - v0| dt / 8, which is added to R.
+// Height limits: altitude = -z (z down), min_altitude_m <= -z <= max_altitude_m
+// with the vehicle radius inside. Geofence: an axis-aligned north/east box,
+// the vehicle radius inside. Both are convex, so a chord whose two ends are
+// inside (with the parabola bound added) is inside: they are checked at the
+// samples. A box rather than a polygon: the RRT samples inside it directly.
+#pragma once
+#include <cstdint>
+
+#include "algo/planning/vehicle_model.hpp"
+
+namespace loom {
+
+struct PredictedObstacle {
+  NedPoint position;     // centre now
+  NedVelocity velocity;  // linear motion model
+  float radius_m = 0.5f;
+  float position_std_m = 0.0f;
+  float velocity_std_mps = 0.0f;
+  float accel_psd_m2_per_s3 = 0.0f;
+};
+
+NedPoint predicted_position(const PredictedObstacle& o, float t_s);
+float predicted_position_std_m(const PredictedObstacle& o, float t_s);
+
+struct SafetyConfig {
+  float vehicle_radius_m = 0.3f;  // a 0.5 m-class multirotor with props
+  float margin_m = 0.5f;          // tracking error and the wake of the other
+  float sigma_multiplier = 2.0f;  // k: 2 sigma, ~95 % per axis
+};
+
+struct Airspace {
+  float min_altitude_m = 2.0f;  // above the take-off point (-z)
+  float max_altitude_m = 60.0f;
+  float north_min_m = -200.0f, north_max_m = 200.0f;
+  float east_min_m = -200.0f, east_max_m = 200.0f;
+};
+
+enum class Violation : std::uint8_t { kNone, kObstacle, kAltitude, kGeofence };
+const char* to_string(Violation v);
+
+struct ConstraintCheck {
+  Violation violation = Violation::kNone;
+  float time_s = 0.0f;      // first time the constraint is broken
+  int obstacle_index = -1;  // kObstacle: which one
+  int segment_index = -1;   // samples [i, i+1]
+  bool ok() const { return violation == Violation::kNone; }
+};
+
+// Closest approach of r(s) = r0 + s (r1 - r0) to the origin, s in [0, 1]:
+// the distance (m) and s.
+struct Approach {
+  float s = 0.0f;
+  float distance_m = 0.0f;
+};
+Approach closest_approach(const NedPoint& r0, const NedPoint& r1);
+// The first s in [0, 1] with |r(s)| < radius_m, or -1 when none.
+float first_entry(const NedPoint& r0, const NedPoint& r1, float radius_m);
+
+bool inside_airspace(const NedPoint& p, const Airspace& a, float inset_m);
+
+ConstraintCheck check_trajectory(Span<const TrajectorySample> samples, Span<const PredictedObstacle> obstacles,
+                                 const SafetyConfig& safety, const Airspace& airspace);
+
+using ObstacleSet = FixedVector<PredictedObstacle, cap::kMaxPlanningObstacles>;
+// The kMaxPlanningObstacles with the smallest clearance now
+// (|c0 - p| - r_o) into out, ties by input order; returns how many were
+// dropped (the caller counts them).
+int select_nearest_obstacles(Span<const PredictedObstacle> in, const NedPoint& position, ObstacleSet& out);
+
+}  // namespace loom
