@@ -248,17 +248,26 @@ void MotionDetector::build_pyramid(const GreyImageView& frame, Pyramid* pyramid)
 }
 
 int MotionDetector::track(const Pyramid& a, const Pyramid& b, const Point2f* from, int n, Point2f* to,
-                          std::uint8_t* ok, double min_eigen, int window_px) {
+                          std::uint8_t* ok, double min_eigen, int window_px, const Point2f* guess, int levels) {
   if (n <= 0) return 0;
   const cv::Size win(window_px, window_px);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, config_.lk_max_iterations,
                                   config_.lk_epsilon_px);
+  const bool predicted = guess != nullptr && levels >= 0;
+  const int max_level = predicted ? std::min(levels, lk_levels_) : lk_levels_;
+  const int flags = predicted ? cv::OPTFLOW_USE_INITIAL_FLOW : 0;
+  if (predicted) {
+    // Forward from the prediction; backward from the point itself, where a
+    // consistent track must return.
+    std::memcpy(to, guess, sizeof(Point2f) * std::size_t(n));
+    std::memcpy(back_, from, sizeof(Point2f) * std::size_t(n));
+  }
   cv::Mat from_mat = points_mat(from, n), to_mat = points_mat(to, n), back_mat = points_mat(back_, n);
   cv::Mat fwd(n, 1, CV_8UC1, status_fwd_), bwd(n, 1, CV_8UC1, status_bwd_), err(n, 1, CV_32FC1, error_);
   {
     ForeignCallScope scope(observer_);
-    cv::calcOpticalFlowPyrLK(a.mats, b.mats, from_mat, to_mat, fwd, err, win, lk_levels_, criteria, 0, min_eigen);
-    cv::calcOpticalFlowPyrLK(b.mats, a.mats, to_mat, back_mat, bwd, err, win, lk_levels_, criteria, 0, min_eigen);
+    cv::calcOpticalFlowPyrLK(a.mats, b.mats, from_mat, to_mat, fwd, err, win, max_level, criteria, flags, min_eigen);
+    cv::calcOpticalFlowPyrLK(b.mats, a.mats, to_mat, back_mat, bwd, err, win, max_level, criteria, flags, min_eigen);
   }
   const float fb2 = static_cast<float>(config_.forward_backward_max_px * config_.forward_backward_max_px);
   const float max_x = static_cast<float>(b_width_px_ - 1), max_y = static_cast<float>(b_height_px_ - 1);
@@ -291,8 +300,27 @@ MotionFrameStatus MotionDetector::fit_background(MotionDiagnostics* d) {
   const int n = d->corners;
   corner_tracks_.resize(std::size_t(n));
   corner_ok_.resize(std::size_t(n));
+  // Predicted starts from G_{t-1} (MotionDetectorConfig::lk_predicted_max_level).
+  const bool predict = have_g_tm1_ && config_.lk_predicted_max_level >= 0;
+  if (predict)
+    for (int i = 0; i < n; ++i) corner_guess_[i] = apply_homography(g_tm1_, corners_[std::size_t(i)]);
   d->tracked = track(prev, cur, corners_.data(), n, corner_tracks_.data(), corner_ok_.data(),
-                     config_.lk_min_eigen_threshold, config_.lk_window_px);
+                     config_.lk_min_eigen_threshold, config_.lk_window_px, predict ? corner_guess_ : nullptr,
+                     config_.lk_predicted_max_level);
+  MotionFrameStatus status = fit_tracked_corners(d);
+  if (predict && (status != MotionFrameStatus::kOk || 2 * d->tracked < n)) {
+    // The camera's motion changed more than the shallow search follows: the seed's full search.
+    ++prediction_fallbacks_;
+    d->tracked = track(prev, cur, corners_.data(), n, corner_tracks_.data(), corner_ok_.data(),
+                       config_.lk_min_eigen_threshold, config_.lk_window_px);
+    status = fit_tracked_corners(d);
+  }
+  return status;
+}
+
+// a.iii on the corners tracked by a.ii.
+MotionFrameStatus MotionDetector::fit_tracked_corners(MotionDiagnostics* d) {
+  const int n = d->corners;
   if (d->tracked < config_.fit.min_inliers) return MotionFrameStatus::kTooFewTracks;
   fit_src_.clear();
   fit_dst_.clear();
@@ -452,7 +480,8 @@ int MotionDetector::window_for(const Point2f& p) const {
 }
 
 // LK of the moving candidates from pyramid a to b, one call per window class.
-int MotionDetector::track_moving(int n, const Pyramid& a, const Pyramid& b, Point2f* to, std::uint8_t* ok) {
+int MotionDetector::track_moving(int n, const Pyramid& a, const Pyramid& b, Point2f* to, std::uint8_t* ok,
+                                 const Homography* guess) {
   const int hi = config_.moving_lk_window_px, lo = config_.moving_lk_min_window_px;
   const int classes[3] = {lo, ((lo + hi) / 2) | 1, hi};
   int tracked = 0;
@@ -462,10 +491,12 @@ int MotionDetector::track_moving(int n, const Pyramid& a, const Pyramid& b, Poin
     for (int i = 0; i < n; ++i)
       if (moving_window_[i] == classes[c]) {
         class_index_[k] = i;
+        if (guess != nullptr) class_guess_[k] = apply_homography(*guess, moving_from_[std::size_t(i)]);
         class_from_[k++] = moving_from_[std::size_t(i)];
       }
     if (k == 0) continue;
-    tracked += track(a, b, class_from_, k, class_to_, class_ok_, config_.moving_min_eigen_threshold, classes[c]);
+    tracked += track(a, b, class_from_, k, class_to_, class_ok_, config_.moving_min_eigen_threshold, classes[c],
+                     guess != nullptr ? class_guess_ : nullptr, config_.moving_lk_predicted_max_level);
     for (int j = 0; j < k; ++j) {
       to[class_index_[j]] = class_to_[j];
       ok[class_index_[j]] = class_ok_[j];
@@ -484,7 +515,11 @@ void MotionDetector::detect_moving(double dt_s, MotionDiagnostics* d, MotionDete
   // b.ii: L_t by LK on the appearance images F_{t-1} -> F_t (and, for the
   // two-interval test, F_{t-1} -> F_{t-2}).
   moving_to_.resize(std::size_t(n));
-  d->candidates_tracked = track_moving(n, pyramid_at(1), pyramid_at(0), moving_to_.data(), moving_ok_);
+  // Starting where the background would have taken each point (G_t P_{t-1}):
+  // LK then searches the object's own motion only.
+  const bool predict = config_.moving_lk_predicted_max_level >= 0;
+  d->candidates_tracked =
+      track_moving(n, pyramid_at(1), pyramid_at(0), moving_to_.data(), moving_ok_, predict ? &g_t_ : nullptr);
   const bool two = config_.two_interval_difference && invert_homography(g_tm1_, &g_back_);
   if (two) d->candidates_back_tracked = track_moving(n, pyramid_at(1), pyramid_at(2), moving_back_, moving_back_ok_);
   prune(g_t_, moving_from_.data(), moving_to_.data(), moving_ok_, n, two);

@@ -94,6 +94,28 @@ struct MotionDetectorConfig {
   // Pyramid levels above the base: 3 levels of halving let a 15 px window
   // follow motions of about 60 px per frame.
   int lk_max_level = 3;
+  // Predicted starts (a departure from the seed's plain pyramidal LK, for
+  // time). When a background model of the previous frame exists, each
+  // background corner starts at G_{t-1}(p): the camera's motion over one
+  // frame predicts the next one, and what is left is its change in 1/30 s
+  // (an angular acceleration, a few px at 320). The search then needs only
+  // this many levels above the base: a 15 px window at 1 level follows a
+  // prediction error of about 20 px. Where the prediction fails (a jerk:
+  // fewer than half the corners tracked, or no homography), the frame is
+  // tracked again from the unmoved points over lk_max_level levels,
+  // counted (MotionDetector::prediction_fallbacks). -1: no prediction (the
+  // seed's LK, every level, every frame). Over the five intruder seeds and
+  // vtest_a the scores move by at most 0.008 and the motion task's
+  // instruction count falls 13 % (docs/moving-obstacles.md, "Predicted starts").
+  int lk_predicted_max_level = 1;
+  // The same for the points on B, started at G_t(P_{t-1}), where the
+  // background would have taken them, so that LK searches the object's own
+  // motion only, over this many levels (2: about 25 px a frame with the
+  // 7 px window). Off (-1): it saves another 13 % but gave confirmed false
+  // tracks over a static scene (2 on seed 3, 0 without): a point on a
+  // misregistered edge, started at the background's prediction, settles
+  // on a nearby edge and looks like motion.
+  int moving_lk_predicted_max_level = -1;
   int lk_max_iterations = 20;
   double lk_epsilon_px = 0.03;
   // OpenCV's default: refuses points whose gradient matrix is near singular.
@@ -308,6 +330,8 @@ class MotionDetector {
   double changed_fraction(const BoundingBox& box_input_px) const;
   // OpenCV pyramid levels that were not built in the arena (should stay 0).
   std::uint32_t pyramid_reallocations() const { return pyramid_reallocations_; }
+  // Frames whose predicted background LK failed and were tracked again in full.
+  std::uint32_t prediction_fallbacks() const { return prediction_fallbacks_; }
 
  private:
   static constexpr int kFrames = 3;
@@ -326,9 +350,13 @@ class MotionDetector {
   void build_pyramid(const GreyImageView& frame, Pyramid* pyramid);
   // LK from pyramid a to b for `n` points, then back; writes the forward
   // positions and whether each passed both directions and the check.
+  // `guess` (nullable): where each point is expected in b; the search then
+  // starts there and uses `levels` pyramid levels (else lk_levels_ from the
+  // unmoved points). The backward pass starts at the point itself.
   int track(const Pyramid& a, const Pyramid& b, const Point2f* from, int n, Point2f* to, std::uint8_t* ok,
-            double min_eigen, int window_px);
+            double min_eigen, int window_px, const Point2f* guess = nullptr, int levels = -1);
   MotionFrameStatus fit_background(MotionDiagnostics* d);
+  MotionFrameStatus fit_tracked_corners(MotionDiagnostics* d);
   void find_candidates(MotionDiagnostics* d);
   void link_changed_cells();
   int region_of(const Point2f& p);
@@ -337,7 +365,9 @@ class MotionDetector {
              bool two_interval);
   void measure_regions();
   int window_for(const Point2f& p) const;
-  int track_moving(int n, const Pyramid& a, const Pyramid& b, Point2f* to, std::uint8_t* ok);
+  // `guess` (nullable): the homography whose image of each point is its predicted start.
+  int track_moving(int n, const Pyramid& a, const Pyramid& b, Point2f* to, std::uint8_t* ok,
+                   const Homography* guess = nullptr);
   void cluster(bool use_regions, double dt_s, MotionDiagnostics* d, MotionDetections* out);
   void link_points(bool use_regions, int m);
   void sum_clusters(bool use_regions, int m);
@@ -396,6 +426,8 @@ class MotionDetector {
   bool have_g_back_ = false;
   // Per-window-class gather scratch for LK on the points on B.
   Point2f class_from_[cap::kMaxMovingPoints] = {}, class_to_[cap::kMaxMovingPoints] = {};
+  Point2f class_guess_[cap::kMaxMovingPoints] = {};
+  Point2f corner_guess_[cap::kMaxFlowPoints] = {};  // G_{t-1}(p): predicted starts of the corners
   std::uint8_t class_ok_[cap::kMaxMovingPoints] = {};
   int class_index_[cap::kMaxMovingPoints] = {};
   int moving_window_[cap::kMaxMovingPoints] = {};
@@ -416,6 +448,7 @@ class MotionDetector {
   ForeignCallObserver* observer_ = nullptr;  // the current process() call's
 
   std::uint32_t pyramid_reallocations_ = 0;
+  std::uint32_t prediction_fallbacks_ = 0;
 };
 
 }  // namespace loom

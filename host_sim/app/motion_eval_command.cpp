@@ -161,7 +161,8 @@ int run_motion_eval_scoring(const std::string& recording_dir, const std::string&
 int run_motion_eval_command(const CliArgs& args) {
   static const char* const kKnown[] = {"--recording", "--out", "--iou-threshold", "--min-size-px", "--max-gap-frames",
                                        "--fps", "--score-only", "--two-interval", "--lk-min-window-px", "--max-corners",
-                                       "--lk-max-level", nullptr};
+                                       "--lk-max-level", "--no-lk-prediction",
+                                       "--moving-lk-predicted-level", nullptr};
   const std::string unknown = args.first_unknown(kKnown);
   const std::string recording = args.get("--recording", "");
   const std::string out = args.get("--out", "");
@@ -194,13 +195,20 @@ int run_motion_eval_command(const CliArgs& args) {
       options.frame_rate_hz = args.get_double("--fps", options.frame_rate_hz);
       // Detector switches for scoring one change at a time (docs/moving-obstacles.md,
       // "Scores over seeds"): --two-interval 0|1, --lk-min-window-px N (15: one 15 px window),
-      // --max-corners N (background corners), --lk-max-level L (pyramid levels above the base).
+      // --max-corners N (background corners), --lk-max-level L (pyramid levels above the base),
+      // --no-lk-prediction (LK from the unmoved points over every level, the seed's search).
       options.motion.two_interval_difference =
           args.get_double("--two-interval", options.motion.two_interval_difference ? 1 : 0) != 0;
       options.motion.moving_lk_min_window_px =
           static_cast<int>(args.get_double("--lk-min-window-px", options.motion.moving_lk_min_window_px));
       options.motion.max_corners = static_cast<int>(args.get_double("--max-corners", options.motion.max_corners));
       options.motion.lk_max_level = static_cast<int>(args.get_double("--lk-max-level", options.motion.lk_max_level));
+      options.motion.moving_lk_predicted_max_level = static_cast<int>(
+          args.get_double("--moving-lk-predicted-level", options.motion.moving_lk_predicted_max_level));
+      if (args.has("--no-lk-prediction")) {
+        options.motion.lk_predicted_max_level = -1;
+        options.motion.moving_lk_predicted_max_level = -1;
+      }
       ReplaySummary summary;
       std::string error;
       if (!run_replay(options, &summary, &error)) {
