@@ -27,6 +27,12 @@ inline constexpr int kRansacMaxIterations = 500;
 // Tracking (seed 001, section III.2; algo/tracking/). A full track table
 // refuses new tracks (counted).
 inline constexpr int kMaxTracks = 32;
+// Obstacle states (seed 001, section III.2, "find the position and velocity
+// of the moving obstacle"; algo/tracking/obstacle_state_estimator.hpp): one
+// bearing EKF per confirmed track. As many as the tracker holds: a state
+// outlives its track by the estimator's timeout only, and a track that finds
+// the table full is refused (counted), never an existing state evicted.
+inline constexpr int kMaxObstacleStates_tracks = kMaxTracks;
 
 // Mission path (seed 000, section 4, Eq. 10-12; algo/avoidance/mission_path.hpp).
 // The predefined waypoints plus the detour and rejoin waypoints inserted

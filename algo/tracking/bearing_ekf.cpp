@@ -135,6 +135,60 @@ bool BearingEkf::update(const BearingMeasurement& z) {
   return true;
 }
 
+bool BearingEkf::rotate_axes(const Eigen::Matrix3d& new_from_old) {
+  if (!initialised_ || !new_from_old.allFinite()) return false;
+  if ((new_from_old.transpose() * new_from_old - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6) return false;
+  Eigen::Matrix<double, 7, 7> G = Eigen::Matrix<double, 7, 7>::Identity();
+  G.block<3, 3>(0, 0) = new_from_old;
+  G.block<3, 3>(3, 3) = new_from_old;
+  x_ = G * x_;
+  const BearingCovariance P = G * P_ * G.transpose();
+  P_ = 0.5 * (P + P.transpose());
+  own_velocity_mps_ = new_from_old * own_velocity_mps_;
+  return true;
+}
+
+namespace {
+
+// tau = Z / (w_Z - V_Z) and its gradient; false when not closing by min_closing_mps.
+bool ttc_model(const BearingState& x, const Eigen::Vector3d& w, double min_closing_mps, double* tau,
+               Eigen::Matrix<double, 1, 7>* H) {
+  const double closing_mps = w(2) - x(5);
+  if (!(closing_mps >= min_closing_mps) || !(closing_mps > 0.0)) return false;
+  *tau = x(2) / closing_mps;
+  H->setZero();
+  (*H)(0, 2) = 1.0 / closing_mps;                    // dtau/dZ
+  (*H)(0, 5) = x(2) / (closing_mps * closing_mps);  // dtau/dV_Z: d(Z / (w_Z - V_Z))/dV_Z
+  return true;
+}
+
+}  // namespace
+
+double BearingEkf::time_to_contact_mahalanobis_squared(double ttc_s, double ttc_std_s, double min_closing_mps) const {
+  if (!initialised_ || !std::isfinite(ttc_s) || !(ttc_s > 0.0) || !std::isfinite(ttc_std_s) || !(ttc_std_s > 0.0))
+    return -1.0;
+  double tau = 0.0;
+  Eigen::Matrix<double, 1, 7> H;
+  if (!ttc_model(x_, own_velocity_mps_, min_closing_mps, &tau, &H)) return -1.0;
+  const double s = (H * P_ * H.transpose())(0, 0) + ttc_std_s * ttc_std_s;
+  if (!(s > 0.0)) return -1.0;
+  return (ttc_s - tau) * (ttc_s - tau) / s;
+}
+
+bool BearingEkf::update_time_to_contact(double ttc_s, double ttc_std_s, double min_closing_mps) {
+  if (!initialised_ || !std::isfinite(ttc_s) || !(ttc_s > 0.0) || !std::isfinite(ttc_std_s) || !(ttc_std_s > 0.0))
+    return false;
+  double tau = 0.0;
+  Eigen::Matrix<double, 1, 7> H;
+  if (!ttc_model(x_, own_velocity_mps_, min_closing_mps, &tau, &H)) return false;
+  const Eigen::Matrix<double, 1, 1> y(ttc_s - tau);
+  const Eigen::Matrix<double, 1, 1> R(ttc_std_s * ttc_std_s);
+  if (!kalman_update_joseph<7, 1>(&x_, &P_, y, H, R)) return false;
+  if (x_(2) < config_.min_depth_m) x_(2) = config_.min_depth_m;
+  if (x_(6) < config_.min_size_m) x_(6) = config_.min_size_m;
+  return true;
+}
+
 double BearingEkf::time_to_contact_s() const {
   const double closing_mps = -relative_velocity_mps()(2);  // Z decreases when closing
   return closing_mps > 0.0 ? x_(2) / closing_mps : -1.0;

@@ -98,6 +98,25 @@ class BearingEkf {
   bool update(const BearingMeasurement& z);
   // y^T S^-1 y for gating; negative when it cannot be computed.
   double mahalanobis_squared(const BearingMeasurement& z) const;
+  // Re-expresses the state in new camera axes after the camera has turned:
+  // p' = R p, V' = R V, w' = R w, P' = G P G^T with G = diag(R, R, 1)
+  // (R = new_from_old, a rotation). This is how a rotating camera keeps the
+  // filter's non-rotating model exact over one step: the caller rotates,
+  // then predicts with w in the new axes. False (unchanged) when R is not
+  // finite or not a rotation (|R^T R - I| > 1e-6).
+  bool rotate_axes(const Eigen::Matrix3d& new_from_old);
+  // A scalar pseudo-measurement of the time to contact along the optical
+  // axis, tau = Z / c with c = w_Z - V_Z the closing speed (m/s) of the
+  // state and w the own velocity of the last predict (the cue "range =
+  // closing speed x TTC" of obstacle_state_estimator.hpp, with the closing
+  // speed the filter's own rather than an assumed one). H = dtau/dx:
+  //   dtau/dZ = 1 / c,  dtau/dV_Z = Z / c^2,  every other entry 0.
+  // False (unchanged) for a non-finite or non-positive tau or std, or when
+  // the state is not closing by at least min_closing_mps.
+  bool update_time_to_contact(double ttc_s, double ttc_std_s, double min_closing_mps);
+  // The same pseudo-measurement's squared Mahalanobis distance (1 dof), for
+  // gating; negative when it cannot be computed.
+  double time_to_contact_mahalanobis_squared(double ttc_s, double ttc_std_s, double min_closing_mps) const;
 
   bool initialised() const { return initialised_; }
   const BearingState& state() const { return x_; }

@@ -203,3 +203,61 @@ TEST_CASE("bearing EKF: a box maps to normalised bearing and angular size throug
   CHECK(z(1) == doctest::Approx(-0.05));
   CHECK(z(2) == doctest::Approx(std::sqrt(0.04 * 0.02)));
 }
+
+TEST_CASE("bearing EKF: turning the axes rotates position, velocity and covariance, and back again") {
+  BearingEkf f;
+  REQUIRE(f.initialise(BearingMeasurement(0.1, -0.05, 0.02)));
+  REQUIRE(f.predict(0.1, Eigen::Vector3d(0.5, 0.0, 4.0)));
+  const BearingState x = f.state();
+  const BearingCovariance P = f.covariance();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1.0, -0.1).normalized()).toRotationMatrix();
+  REQUIRE(f.rotate_axes(R));
+  CHECK((f.position_m() - R * x.head<3>()).norm() < 1e-12);
+  CHECK((f.state().segment<3>(3) - R * x.segment<3>(3)).norm() < 1e-12);
+  CHECK(f.size_m() == x(6));
+  // The range and the speed do not depend on the axes; nor does the trace.
+  CHECK(f.range_m() == doctest::Approx(x.head<3>().norm()));
+  CHECK(f.covariance().trace() == doctest::Approx(P.trace()));
+  REQUIRE(f.rotate_axes(R.transpose()));
+  CHECK((f.state() - x).norm() < 1e-12);
+  CHECK((f.covariance() - P).cwiseAbs().maxCoeff() < 1e-9 * P.cwiseAbs().maxCoeff());
+  // Not a rotation, or not finite: refused, unchanged.
+  CHECK_FALSE(f.rotate_axes(2.0 * Eigen::Matrix3d::Identity()));
+  Eigen::Matrix3d bad = Eigen::Matrix3d::Identity();
+  bad(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(f.rotate_axes(bad));
+  CHECK((f.state() - x).norm() < 1e-12);
+}
+
+TEST_CASE("bearing EKF: a time-to-contact pseudo-measurement pulls Z towards closing speed x tau") {
+  // State: Z = 25 m (prior size), V = 0, own speed 5 m/s along the axis:
+  // tau = 25 / 5 = 5 s. A measured tau of 4 s says Z is nearer 20 m (with
+  // V_Z at its prior): the update lowers Z, moves V_Z towards the vehicle
+  // (the other way to a shorter tau) and shrinks both variances.
+  BearingEkf f;
+  REQUIRE(f.initialise(BearingMeasurement(0.0, 0.0, 0.02)));
+  REQUIRE(f.predict(0.0, Eigen::Vector3d(0.0, 0.0, 5.0)));
+  const BearingState x = f.state();
+  const BearingCovariance P = f.covariance();
+  const double d2 = f.time_to_contact_mahalanobis_squared(4.0, 0.4, 0.5);
+  // H = [0 0 1/c 0 0 Z/c^2 0], c = 5: S = H P H^T + 0.4^2.
+  const double h_z = 1.0 / 5.0, h_v = 25.0 / 25.0;
+  const double S = h_z * h_z * P(2, 2) + h_v * h_v * P(5, 5) + 2 * h_z * h_v * P(2, 5) + 0.16;
+  CHECK(d2 == doctest::Approx(1.0 / S));
+  REQUIRE(f.update_time_to_contact(4.0, 0.4, 0.5));
+  CHECK(f.state()(2) < x(2));
+  CHECK(f.state()(5) < 0.0);
+  CHECK(f.covariance()(2, 2) < P(2, 2));
+  CHECK(f.covariance()(5, 5) < P(5, 5));
+  // Not closing by 0.5 m/s, or a bad tau: refused, unchanged.
+  BearingEkf g;
+  REQUIRE(g.initialise(BearingMeasurement(0.0, 0.0, 0.02)));
+  REQUIRE(g.predict(0.0, Eigen::Vector3d(0.0, 0.0, 0.2)));
+  const BearingState y = g.state();
+  CHECK_FALSE(g.update_time_to_contact(4.0, 0.4, 0.5));
+  CHECK(g.time_to_contact_mahalanobis_squared(4.0, 0.4, 0.5) < 0.0);
+  CHECK_FALSE(f.update_time_to_contact(std::numeric_limits<double>::quiet_NaN(), 0.4, 0.5));
+  CHECK_FALSE(f.update_time_to_contact(-1.0, 0.4, 0.5));
+  CHECK_FALSE(f.update_time_to_contact(4.0, 0.0, 0.5));
+  CHECK(g.state() == y);
+}

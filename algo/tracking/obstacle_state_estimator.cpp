@@ -1,0 +1,249 @@
+// Seed 001, sections I and III.2: the obstacle states in the world frame
+// (see the header for the frames, the steps and the fusion of the cues).
+#include "algo/tracking/obstacle_state_estimator.hpp"
+
+#include <cmath>
+
+namespace loom {
+
+namespace {
+
+bool finite_box(const TrackReport& t) {
+  return std::isfinite(t.cx_px) && std::isfinite(t.cy_px) && std::isfinite(t.w_px) && std::isfinite(t.h_px) &&
+         t.w_px > 0.0f && t.h_px > 0.0f;
+}
+
+bool finite_vehicle(const VehicleMotion& v) {
+  return v.position_ned_m.allFinite() && v.velocity_ned_mps.allFinite() && std::isfinite(v.roll_rad) &&
+         std::isfinite(v.pitch_rad) && std::isfinite(v.yaw_rad);
+}
+
+bool known_class(ObstacleClass c) {
+  return c == ObstacleClass::kGeneric || c == ObstacleClass::kPerson || c == ObstacleClass::kDrone;
+}
+
+}  // namespace
+
+const char* to_string(ObstacleClass object_class) {
+  switch (object_class) {
+    case ObstacleClass::kGeneric: return "generic";
+    case ObstacleClass::kPerson: return "person";
+    case ObstacleClass::kDrone: return "drone";
+  }
+  return "?";
+}
+
+double ObstacleClassPrior::size_m() const { return std::sqrt(width_m * height_m); }
+
+Eigen::Matrix3d ned_from_body(double roll_rad, double pitch_rad, double yaw_rad) {
+  const double cr = std::cos(roll_rad), sr = std::sin(roll_rad);
+  const double cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);
+  const double cy = std::cos(yaw_rad), sy = std::sin(yaw_rad);
+  Eigen::Matrix3d Rz, Ry, Rx;
+  Rz << cy, -sy, 0, sy, cy, 0, 0, 0, 1;
+  Ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
+  Rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
+  return Rz * Ry * Rx;
+}
+
+Eigen::Matrix3d body_from_forward_camera(double tilt_down_rad) {
+  // Columns: the camera's x (right), y (down), z (optical axis) in body FRD.
+  const double c = std::cos(tilt_down_rad), s = std::sin(tilt_down_rad);
+  Eigen::Matrix3d B;
+  B.col(0) = Eigen::Vector3d(0.0, 1.0, 0.0);
+  B.col(1) = Eigen::Vector3d(-s, 0.0, c);
+  B.col(2) = Eigen::Vector3d(c, 0.0, s);
+  return B;
+}
+
+const ObstacleClassPrior& ObstacleStateEstimator::prior_of(ObstacleClass object_class) const {
+  switch (object_class) {
+    case ObstacleClass::kPerson: return config_.person_prior;
+    case ObstacleClass::kDrone: return config_.drone_prior;
+    case ObstacleClass::kGeneric: break;
+  }
+  return config_.generic_prior;
+}
+
+int ObstacleStateEstimator::find(std::uint32_t id) const {
+  for (std::size_t i = 0; i < states_.size(); ++i)
+    if (states_[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+void ObstacleStateEstimator::reset() {
+  states_.clear();
+  counters_ = ObstacleStateCounters{};
+  last_t_s_ = 0.0;
+  have_time_ = false;
+}
+
+bool ObstacleStateEstimator::step(double t_s, const VehicleMotion& vehicle, Span<const TrackReport> tracks,
+                                  Span<const ObstacleClass> classes, ObstacleStateReports* out) {
+  if (out != nullptr) out->clear();
+  if (!std::isfinite(t_s) || (have_time_ && !(t_s > last_t_s_)) || !finite_vehicle(vehicle) ||
+      (classes.size() != 0 && classes.size() != tracks.size())) {
+    ++counters_.refused_steps;
+    return false;
+  }
+  const Eigen::Matrix3d ned_from_camera =
+      ned_from_body(vehicle.roll_rad, vehicle.pitch_rad, vehicle.yaw_rad) *
+      body_from_forward_camera(config_.camera_tilt_down_rad);
+  const Eigen::Vector3d own_velocity_camera_mps = ned_from_camera.transpose() * vehicle.velocity_ned_mps;
+
+  // 1-2: every state into the current camera axes, then to t_s.
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    State& s = states_[i];
+    s.measured = false;
+    const Eigen::Matrix3d now_from_then = ned_from_camera.transpose() * s.ned_from_camera;
+    if (!s.filter.rotate_axes(now_from_then) || !s.filter.predict(t_s - s.last_t_s, own_velocity_camera_mps)) {
+      s.alive = false;
+      ++counters_.dropped_failed;
+      continue;
+    }
+    s.ned_from_camera = ned_from_camera;
+    s.last_t_s = t_s;
+  }
+  // 3-4: the tracks' boxes and time to contact.
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const ObstacleClass object_class = classes.size() != 0 ? classes[k] : config_.default_class;
+    if (!finite_box(tracks[k]) || !known_class(object_class)) {
+      ++counters_.rejected_tracks;
+      const int i = find(tracks[k].id);  // still reported: not stale
+      if (i >= 0) states_[static_cast<std::size_t>(i)].last_seen_t_s = t_s;
+      continue;
+    }
+    measure(tracks[k], object_class, t_s, ned_from_camera, own_velocity_camera_mps);
+  }
+  // 5: stale or failed states out, keeping the order of the others.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    const bool stale = t_s - states_[i].last_seen_t_s > config_.track_timeout_s;
+    if (stale && states_[i].alive) ++counters_.dropped_stale;
+    if (stale || !states_[i].alive) continue;
+    if (kept != i) states_[kept] = states_[i];
+    ++kept;
+  }
+  states_.resize(kept);
+  ++counters_.steps;
+  last_t_s_ = t_s;
+  have_time_ = true;
+  if (out != nullptr) report(vehicle, t_s, out);
+  return true;
+}
+
+void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass object_class, double t_s,
+                                     const Eigen::Matrix3d& ned_from_camera,
+                                     const Eigen::Vector3d& own_velocity_camera_mps) {
+  const CameraIntrinsics& cam = config_.camera;
+  const BearingMeasurement z =
+      bearing_from_box(track.cx_px, track.cy_px, track.w_px, track.h_px, cam.fx_px, cam.fy_px, cam.cx_px, cam.cy_px);
+  int i = find(track.id);
+  if (i >= 0 && !states_[static_cast<std::size_t>(i)].alive) return;  // failed this step; dropped below
+  if (i < 0) {
+    if (!track.updated) return;  // a state starts from a measured box, not a prediction
+    if (states_.size() == states_.capacity()) {
+      ++counters_.refused_births;
+      return;
+    }
+    State s;
+    BearingEkfConfig filter = config_.filter;
+    const ObstacleClassPrior& prior = prior_of(object_class);
+    filter.prior_size_m = prior.size_m();
+    filter.prior_size_std_m = prior.size_rel_std * prior.size_m();
+    filter.prior_obstacle_speed_std_mps = prior.speed_std_mps;
+    filter.obstacle_accel_psd_m2_per_s3 = prior.accel_psd_m2_per_s3;
+    s.filter = BearingEkf(filter);
+    if (!s.filter.initialise(z) || !s.filter.predict(0.0, own_velocity_camera_mps)) {
+      ++counters_.dropped_failed;
+      return;
+    }
+    s.id = track.id;
+    s.object_class = object_class;
+    s.ned_from_camera = ned_from_camera;
+    s.birth_t_s = s.last_t_s = s.last_seen_t_s = t_s;
+    // The first cue is due at once: it carries the tracker's tentative frames.
+    s.last_cue_t_s = t_s - config_.expansion_cue_period_s;
+    s.measured = true;
+    s.bearing_updates = 1;
+    ++counters_.births;
+    apply_expansion_cue(track, t_s, &s);
+    states_.push_back(s);
+    return;
+  }
+  State& s = states_[static_cast<std::size_t>(i)];
+  s.last_seen_t_s = t_s;
+  if (!track.updated) return;  // coasting: the tracker's box is its own prediction, no evidence
+  if (!s.filter.update(z)) {
+    ++counters_.failed_updates;
+    return;
+  }
+  s.measured = true;
+  ++s.bearing_updates;
+  apply_expansion_cue(track, t_s, &s);
+}
+
+void ObstacleStateEstimator::apply_expansion_cue(const TrackReport& track, double t_s, State* s) {
+  if (!config_.expansion_cue_enabled || !track.updated) return;
+  const double tau_s = track.time_to_contact_s;
+  if (!(tau_s > 0.0) || !(tau_s <= config_.expansion_cue_max_ttc_s)) return;
+  if (t_s - s->last_cue_t_s < config_.expansion_cue_period_s) return;
+  // tau = 1 / rate: sigma_tau = sigma_rate / rate^2 = sigma_rate tau^2.
+  const double tau_std_s = config_.expansion_rate_std_per_s * tau_s * tau_s;
+  const double d2 =
+      s->filter.time_to_contact_mahalanobis_squared(tau_s, tau_std_s, config_.expansion_cue_min_closing_mps);
+  if (d2 < 0.0) return;  // not closing: the cue does not apply
+  s->last_cue_t_s = t_s;
+  if (d2 > config_.expansion_cue_gate_chi2) {
+    ++counters_.expansion_gated;
+    return;
+  }
+  if (s->filter.update_time_to_contact(tau_s, tau_std_s, config_.expansion_cue_min_closing_mps)) {
+    ++s->expansion_updates;
+    ++counters_.expansion_updates;
+  }
+}
+
+void ObstacleStateEstimator::report(const VehicleMotion& vehicle, double t_s, ObstacleStateReports* out) const {
+  // Ids in increasing order (n <= 32: a selection by smallest remaining id).
+  std::uint32_t previous = 0;
+  bool first = true;
+  for (std::size_t n = 0; n < states_.size(); ++n) {
+    int best = -1;
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      const std::uint32_t id = states_[i].id;
+      if ((first || id > previous) && (best < 0 || id < states_[static_cast<std::size_t>(best)].id))
+        best = static_cast<int>(i);
+    }
+    if (best < 0) break;
+    const State& s = states_[static_cast<std::size_t>(best)];
+    previous = s.id;
+    first = false;
+    const Eigen::Matrix3d& R = s.ned_from_camera;
+    const BearingCovariance& P = s.filter.covariance();
+    ObstacleStateReport r;
+    r.track_id = s.id;
+    r.object_class = s.object_class;
+    const Eigen::Vector3d p_c = s.filter.position_m();
+    r.relative_position_ned_m = R * p_c;
+    r.position_ned_m = vehicle.position_ned_m + r.relative_position_ned_m;
+    r.velocity_ned_mps = R * s.filter.state().segment<3>(3);
+    r.position_covariance_ned_m2 = R * P.block<3, 3>(0, 0) * R.transpose();
+    r.velocity_covariance_ned_m2ps2 = R * P.block<3, 3>(3, 3) * R.transpose();
+    r.range_m = p_c.norm();
+    if (r.range_m > 0.0) {
+      const Eigen::Vector3d u = p_c / r.range_m;
+      r.range_std_m = std::sqrt(std::fmax(0.0, u.dot(P.block<3, 3>(0, 0) * u)));
+      const double closing_mps = -u.dot(s.filter.relative_velocity_mps());
+      r.time_to_contact_s = closing_mps > 0.0 ? r.range_m / closing_mps : -1.0;
+    }
+    r.size_m = s.filter.size_m();
+    r.bearing_updates = s.bearing_updates;
+    r.expansion_updates = s.expansion_updates;
+    r.age_s = t_s - s.birth_t_s;
+    r.measured = s.measured;
+    out->push_back(r);
+  }
+}
+
+}  // namespace loom

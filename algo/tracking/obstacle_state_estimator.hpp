@@ -1,0 +1,247 @@
+// Each moving obstacle's state in the world frame, with its covariance:
+// seed 001, section III.2 ("To estimate the collision between UAV and
+// obstacle, we have to find the position and velocity of the moving
+// obstacle. For this estimation, extended kalman filtering technique is
+// used"), and section I ("By knowing the state of a moving object, collision
+// is estimated"). One BearingEkf (algo/tracking/bearing_ekf.hpp) per
+// confirmed track of algo/tracking/multi_target_tracker.hpp.
+//
+// Frames (docs/obstacle-state.md has the equations mapped to this code):
+//   camera C: x right, y down, z forward (the image's axes; the EKF's);
+//   body   B: x forward, y right, z down (FRD), the vehicle's;
+//   world  N: local NED (x north, y east, z down), metres, as hal/autopilot.hpp.
+//   N_from_B = Rz(yaw) Ry(pitch) Rx(roll) (aerospace ZYX, PX4's convention);
+//   B_from_C: a forward-looking camera tilted down by camera_tilt_down_rad,
+//     columns x_C = (0, 1, 0), y_C = (-sin t, 0, cos t), z_C = (cos t, 0, sin t);
+//   N_from_C = N_from_B B_from_C.
+// The camera is taken at the vehicle's position (its lever arm, a few cm, is
+// far below the range error).
+//
+// Per step (one camera frame, time t):
+//   1. every state is re-expressed in the current camera axes
+//      (BearingEkf::rotate_axes with C_now_from_C_prev = N_from_C(t)^T
+//      N_from_C(t_prev)): the EKF's model is non-rotating, the vehicle is not;
+//   2. predicted to t with the own velocity w_C = N_from_C^T v_N (control);
+//   3. updated with the track's box (bearing_from_box through the camera
+//      intrinsics) when the tracker updated it this frame; a coasting track
+//      (TrackReport::updated false) is only predicted;
+//   4. optionally updated with the tracker's time to contact (cue b, below);
+//   5. states whose track has not been reported for track_timeout_s are dropped.
+//
+// The three range cues, and how they are fused:
+//   (a) bearings against the vehicle's own motion: the EKF itself; the own
+//       velocity is its control input, so a bearing that moves less or more
+//       than the own motion predicts at a given range is evidence on Z.
+//   (c) an object-size prior per class (ObstacleClassPrior): the EKF's size
+//       state S starts at sqrt(width height) of the class with its standard
+//       deviation; the angular size s = S / Z then ties Z to S. The class
+//       also gives the obstacle's speed prior (how slow it is expected to
+//       be), the assumption cue (b) needs.
+//   (b) expansion rate x closing speed: the tracker's time to contact
+//       (1 / expansion rate of its box filter) as a scalar pseudo-measurement
+//       tau = Z / (w_Z - V_Z) (BearingEkf::update_time_to_contact), i.e.
+//       "range = closing speed x TTC" with the closing speed the state's own
+//       (own velocity known, obstacle velocity from the state and its slow
+//       prior) rather than an assumed one. Its variance follows from the
+//       expansion rate's: sigma_tau = expansion_rate_std_per_s * tau^2. The
+//       tracker's expansion rate is made from the same boxes the EKF sees,
+//       so it is not independent evidence: it is applied at most once per
+//       expansion_cue_period_s (about the box filter's memory, so successive
+//       cue updates share few boxes) and only when closing and tau is below
+//       expansion_cue_max_ttc_s (beyond, the rate is noise). It matters most
+//       at a track's start, when the tracker's filter has seen the tentative
+//       frames the EKF has not. Why tau = Z / (w_Z - V_Z) and not a
+//       pseudo-measurement Z = w_Z tau of an assumed-static obstacle: the
+//       latter pulls an obstacle flying at the vehicle (V_Z < 0) to a fraction
+//       w_Z / (w_Z - V_Z) of its range, and re-applies the same "static"
+//       assumption at every cue; here "slow" is the class's speed prior,
+//       used once, and an approaching obstacle's V_Z is estimated, not assumed.
+//       On a head-on approach to a static obstacle both read range = own
+//       speed x TTC.
+//
+// Guards: a step with a non-finite or non-increasing time or non-finite
+// vehicle telemetry is refused (false, counted, no state changes); a track
+// with a non-finite or empty box is rejected (counted, its state only
+// predicted); a new track that finds the table full is refused (counted per
+// step). Pure, deterministic (the order of the states is the order of the
+// tracks' ids), no heap.
+#pragma once
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "algo/common/capacities.hpp"
+#include "algo/tracking/bearing_ekf.hpp"
+#include "algo/tracking/multi_target_tracker.hpp"
+#include "core/fixed_vector.hpp"
+#include "core/span.hpp"
+
+namespace loom {
+
+enum class ObstacleClass : std::uint8_t { kGeneric, kPerson, kDrone };
+const char* to_string(ObstacleClass object_class);
+
+// Frontal extents of a class (m), the relative standard deviation of its
+// size (1 sigma, fraction), the standard deviation of its speed over ground
+// (m/s per axis, mean zero) and the PSD of its acceleration (m^2/s^3 per
+// axis: sqrt(q t) m/s of speed change in t seconds). The EKF's size is
+// sqrt(width height), the quantity its angular-size measurement sees.
+struct ObstacleClassPrior {
+  double width_m = 1.0;
+  double height_m = 1.0;
+  double size_rel_std = 0.5;
+  double speed_std_mps = 2.0;
+  double accel_psd_m2_per_s3 = 0.5;
+  double size_m() const;
+};
+
+// Pinhole intrinsics of the camera the tracker's boxes come from (px).
+struct CameraIntrinsics {
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = 0.0;  // principal point, continuous image coordinates
+  double cy_px = 0.0;
+};
+
+struct ObstacleStateEstimatorConfig {
+  // The per-track EKF; prior_size_m, prior_size_std_m,
+  // prior_obstacle_speed_std_mps and obstacle_accel_psd_m2_per_s3 are
+  // replaced by the track's class prior.
+  BearingEkfConfig filter{};
+  CameraIntrinsics camera{};
+  // Camera mount: forward-looking, its optical axis tilted down from the
+  // body's x axis by this angle (rad).
+  double camera_tilt_down_rad = 0.0;
+  // Class priors (cue c). A standing adult: 0.5 m shoulders, 1.7 m tall,
+  // sqrt(0.85) = 0.92 m, adults span about +-15 %; walking pace 1.4 m/s, so
+  // 1.5 m/s per axis; a walker changes pace slowly, 0.3 m^2/s^3 (0.5 m/s in
+  // a second). A small multirotor: 0.5 m (the BearingEkf default), +-50 %
+  // (0.25-1 m at two sigma: toy to delivery drones), 2 m/s per axis and
+  // 0.5 m^2/s^3 (the BearingEkf defaults: a gently manoeuvring drone).
+  // Anything else: 1 m, +-50 %, and slow, 0.5 m/s per axis and 0.02
+  // m^2/s^3 (0.14 m/s in a second): an obstacle of no known class is most
+  // often a structure (pole, tree, wall) or a drifting one, which is the
+  // "obstacle slow" of cue (b).
+  ObstacleClassPrior person_prior{0.5, 1.7, 0.15, 1.5, 0.3};
+  ObstacleClassPrior drone_prior{0.5, 0.5, 0.5, 2.0, 0.5};
+  ObstacleClassPrior generic_prior{1.0, 1.0, 0.5, 0.5, 0.02};
+  // The class of a track the caller gives none for (the moving-object
+  // detector of seed 001 finds flying vehicles: a drone).
+  ObstacleClass default_class = ObstacleClass::kDrone;
+  // A state whose track has not been reported for this long is dropped
+  // (s). 0.5 s: the tracker itself deletes a track after 0.18 s of coasting
+  // (MultiTargetTrackerConfig::max_coast_s), so a state lives on only while
+  // a track of the same id could come back; ids are never reused.
+  double track_timeout_s = 0.5;
+  // Cue b (expansion x closing speed). The std of the tracker's expansion
+  // rate (1/s): 2 px of box noise on a 30 px box over the box filter's
+  // ~0.5 s memory is a rate error of about (2 / 30) / 0.5 ~ 0.1 /s.
+  bool expansion_cue_enabled = true;
+  double expansion_rate_std_per_s = 0.1;
+  // At most one cue update per this long (s): the box filter's memory, so
+  // successive cue updates share few boxes.
+  double expansion_cue_period_s = 0.5;
+  // Only for tau below this (s): at 20 s the rate is 0.05 /s, half its std.
+  double expansion_cue_max_ttc_s = 20.0;
+  // Only when the state closes along the optical axis by this much (m/s):
+  // below, tau = Z / c is too steep in c for a linearised update.
+  double expansion_cue_min_closing_mps = 0.5;
+  // Cue updates whose squared Mahalanobis distance (1 dof) exceeds this are
+  // rejected (counted): 6.63 is the 0.99 quantile.
+  double expansion_cue_gate_chi2 = 6.63;
+};
+
+// The vehicle's own state, as hal::VehicleState has it (NED, m, m/s, rad).
+struct VehicleMotion {
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double yaw_rad = 0.0;
+};
+
+// One obstacle's state, as reported each step.
+struct ObstacleStateReport {
+  std::uint32_t track_id = 0;  // the tracker's id
+  ObstacleClass object_class = ObstacleClass::kDrone;
+  Eigen::Vector3d relative_position_ned_m = Eigen::Vector3d::Zero();  // obstacle minus vehicle
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();           // absolute (vehicle position + relative)
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();         // over ground
+  Eigen::Matrix3d position_covariance_ned_m2 = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d velocity_covariance_ned_m2ps2 = Eigen::Matrix3d::Zero();
+  double range_m = 0.0;
+  double range_std_m = 0.0;        // sqrt(u^T P_pos u), u the line of sight
+  double time_to_contact_s = -1.0;  // range / closing speed along the line of sight when closing, else -1
+  double size_m = 0.0;             // the EKF's size, sqrt(width height)
+  int bearing_updates = 0;         // box updates since the state's birth
+  int expansion_updates = 0;       // cue-b updates since its birth
+  double age_s = 0.0;              // since its birth
+  bool measured = false;           // updated with a box this step
+};
+
+using ObstacleStateReports = FixedVector<ObstacleStateReport, static_cast<std::size_t>(cap::kMaxObstacleStates_tracks)>;
+
+struct ObstacleStateCounters {
+  std::uint32_t steps = 0;                 // accepted steps
+  std::uint32_t refused_steps = 0;         // non-finite or non-increasing time, non-finite telemetry
+  std::uint32_t rejected_tracks = 0;       // non-finite or empty boxes, unknown class
+  std::uint32_t refused_births = 0;        // the table was full
+  std::uint32_t births = 0;
+  std::uint32_t dropped_stale = 0;         // track not reported for track_timeout_s
+  std::uint32_t dropped_failed = 0;        // the filter refused a prediction or an initialisation
+  std::uint32_t failed_updates = 0;        // the filter refused a box update (flown past, factorisation)
+  std::uint32_t expansion_updates = 0;     // cue-b pseudo-measurements applied
+  std::uint32_t expansion_gated = 0;       // cue-b pseudo-measurements outside the gate
+};
+
+class ObstacleStateEstimator {
+ public:
+  ObstacleStateEstimator() = default;
+  explicit ObstacleStateEstimator(const ObstacleStateEstimatorConfig& config) : config_(config) {}
+
+  // One frame at t_s: the tracker's confirmed tracks of that frame (any
+  // order), the class of each (`classes` empty: default_class for all; else
+  // one per track), and the vehicle's state at t_s. Writes every state to
+  // `out` in id order. False (nothing changes, `out` cleared, counted) for a
+  // non-finite or non-increasing t_s, non-finite telemetry, or a class span
+  // of the wrong size.
+  bool step(double t_s, const VehicleMotion& vehicle, Span<const TrackReport> tracks,
+            Span<const ObstacleClass> classes, ObstacleStateReports* out);
+  void reset();
+
+  const ObstacleStateEstimatorConfig& config() const { return config_; }
+  const ObstacleStateCounters& counters() const { return counters_; }
+  std::size_t state_count() const { return states_.size(); }
+
+ private:
+  struct State {
+    BearingEkf filter;
+    std::uint32_t id = 0;
+    ObstacleClass object_class = ObstacleClass::kDrone;
+    Eigen::Matrix3d ned_from_camera = Eigen::Matrix3d::Identity();  // the axes the filter is in
+    double birth_t_s = 0.0, last_t_s = 0.0, last_seen_t_s = 0.0, last_cue_t_s = 0.0;
+    int bearing_updates = 0, expansion_updates = 0;
+    bool measured = false;
+    bool alive = true;
+  };
+
+  const ObstacleClassPrior& prior_of(ObstacleClass object_class) const;
+  int find(std::uint32_t id) const;
+  void measure(const TrackReport& track, ObstacleClass object_class, double t_s, const Eigen::Matrix3d& ned_from_camera,
+               const Eigen::Vector3d& own_velocity_camera_mps);
+  void apply_expansion_cue(const TrackReport& track, double t_s, State* state);
+  void report(const VehicleMotion& vehicle, double t_s, ObstacleStateReports* out) const;
+
+  ObstacleStateEstimatorConfig config_{};
+  ObstacleStateCounters counters_{};
+  FixedVector<State, static_cast<std::size_t>(cap::kMaxObstacleStates_tracks)> states_;
+  double last_t_s_ = 0.0;
+  bool have_time_ = false;
+};
+
+// N_from_B = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d ned_from_body(double roll_rad, double pitch_rad, double yaw_rad);
+// B_from_C for a forward-looking camera tilted down by tilt_down_rad.
+Eigen::Matrix3d body_from_forward_camera(double tilt_down_rad);
+
+}  // namespace loom
