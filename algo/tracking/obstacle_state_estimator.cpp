@@ -18,6 +18,14 @@ bool finite_vehicle(const VehicleMotion& v) {
          std::isfinite(v.pitch_rad) && std::isfinite(v.yaw_rad);
 }
 
+// True when the box comes within margin_px of the image's border (when its size is known).
+bool cut_by_border(const TrackReport& t, const CameraIntrinsics& cam, double margin_px) {
+  if (!(cam.width_px > 0.0) || !(cam.height_px > 0.0)) return false;
+  const double x0 = t.cx_px - 0.5 * t.w_px, x1 = t.cx_px + 0.5 * t.w_px;
+  const double y0 = t.cy_px - 0.5 * t.h_px, y1 = t.cy_px + 0.5 * t.h_px;
+  return x0 < margin_px || y0 < margin_px || x1 > cam.width_px - margin_px || y1 > cam.height_px - margin_px;
+}
+
 bool known_class(ObstacleClass c) {
   return c == ObstacleClass::kGeneric || c == ObstacleClass::kPerson || c == ObstacleClass::kDrone;
 }
@@ -140,8 +148,14 @@ void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass obj
       bearing_from_box(track.cx_px, track.cy_px, track.w_px, track.h_px, cam.fx_px, cam.fy_px, cam.cx_px, cam.cy_px);
   int i = find(track.id);
   if (i >= 0 && !states_[static_cast<std::size_t>(i)].alive) return;  // failed this step; dropped below
+  const bool cut = track.updated && cut_by_border(track, cam, config_.border_margin_px);
+  if (cut) ++counters_.border_boxes;
+  if (i >= 0 && cut) {
+    states_[static_cast<std::size_t>(i)].last_seen_t_s = t_s;
+    return;  // predicted only
+  }
   if (i < 0) {
-    if (!track.updated) return;  // a state starts from a measured box, not a prediction
+    if (!track.updated || cut) return;  // a state starts from a measured, whole box
     if (states_.size() == states_.capacity()) {
       ++counters_.refused_births;
       return;
@@ -174,6 +188,23 @@ void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass obj
   State& s = states_[static_cast<std::size_t>(i)];
   s.last_seen_t_s = t_s;
   if (!track.updated) return;  // coasting: the tracker's box is its own prediction, no evidence
+  const double d2 = s.filter.mahalanobis_squared(z);
+  if (!(d2 >= 0.0) || d2 > config_.bearing_gate_chi2) {
+    ++counters_.gated_boxes;
+    if (++s.gated_in_a_row < config_.restart_after_gated_boxes) return;
+    // The filter cannot explain the boxes any more: restart from this one.
+    BearingEkf restarted(s.filter.config());
+    if (!restarted.initialise(z) || !restarted.predict(0.0, own_velocity_camera_mps)) return;
+    s.filter = restarted;
+    s.ned_from_camera = ned_from_camera;
+    s.gated_in_a_row = 0;
+    s.last_cue_t_s = t_s - config_.expansion_cue_period_s;
+    s.measured = true;
+    ++s.bearing_updates;
+    ++counters_.restarts;
+    return;
+  }
+  s.gated_in_a_row = 0;
   if (!s.filter.update(z)) {
     ++counters_.failed_updates;
     return;
@@ -188,6 +219,10 @@ void ObstacleStateEstimator::apply_expansion_cue(const TrackReport& track, doubl
   const double tau_s = track.time_to_contact_s;
   if (!(tau_s > 0.0) || !(tau_s <= config_.expansion_cue_max_ttc_s)) return;
   if (t_s - s->last_cue_t_s < config_.expansion_cue_period_s) return;
+  // The closing speed must be known to a fraction of itself (see the config).
+  const double closing_mps = s->filter.relative_velocity_mps()(2) * -1.0;
+  const double closing_std_mps = std::sqrt(std::fmax(0.0, s->filter.covariance()(5, 5)));
+  if (!(closing_mps > 0.0) || closing_std_mps > config_.expansion_cue_max_closing_rel_std * closing_mps) return;
   // tau = 1 / rate: sigma_tau = sigma_rate / rate^2 = sigma_rate tau^2.
   const double tau_std_s = config_.expansion_rate_std_per_s * tau_s * tau_s;
   const double d2 =

@@ -62,8 +62,10 @@
 // Guards: a step with a non-finite or non-increasing time or non-finite
 // vehicle telemetry is refused (false, counted, no state changes); a track
 // with a non-finite or empty box is rejected (counted, its state only
-// predicted); a new track that finds the table full is refused (counted per
-// step). Pure, deterministic (the order of the states is the order of the
+// predicted); a box cut by the image border or outside the filter's gate
+// is not used (counted; after restart_after_gated_boxes gated boxes in a
+// row the state restarts from the box); a new track that finds the table
+// full is refused (counted per step). Pure, deterministic (the order of the states is the order of the
 // tracks' ids), no heap.
 #pragma once
 #include <cstdint>
@@ -95,12 +97,15 @@ struct ObstacleClassPrior {
   double size_m() const;
 };
 
-// Pinhole intrinsics of the camera the tracker's boxes come from (px).
+// Pinhole intrinsics of the camera the tracker's boxes come from (px), and
+// the image size (px; 0: unknown, no box is taken as cut by the border).
 struct CameraIntrinsics {
   double fx_px = 0.0;
   double fy_px = 0.0;
   double cx_px = 0.0;  // principal point, continuous image coordinates
   double cy_px = 0.0;
+  double width_px = 0.0;
+  double height_px = 0.0;
 };
 
 struct ObstacleStateEstimatorConfig {
@@ -109,6 +114,21 @@ struct ObstacleStateEstimatorConfig {
   // replaced by the track's class prior.
   BearingEkfConfig filter{};
   CameraIntrinsics camera{};
+  // A box within this of the image's border is cut by it (px): its size and
+  // centre are not the object's (an object entering the view "grows" at
+  // the border), so it updates nothing and starts no state (counted); its
+  // state is only predicted, as for a coasting track. 1 px: the tracker's
+  // box noise is below it.
+  double border_margin_px = 1.0;
+  // Box updates whose squared Mahalanobis distance (3 dof) exceeds this are
+  // not applied (counted): 16.27 is the 0.999 quantile, so a consistent
+  // filter loses one box in a thousand; a box the filter cannot explain is a
+  // cut, occluded or merged box, or a filter that has gone wrong.
+  double bearing_gate_chi2 = 16.27;
+  // After this many consecutive gated boxes the state restarts from the
+  // current box (counted): the filter, not the boxes, is wrong. 5 frames,
+  // 0.17 s at 30 Hz: longer than a pole's occlusion lasts at drone speeds.
+  int restart_after_gated_boxes = 5;
   // Camera mount: forward-looking, its optical axis tilted down from the
   // body's x axis by this angle (rad).
   double camera_tilt_down_rad = 0.0;
@@ -143,9 +163,13 @@ struct ObstacleStateEstimatorConfig {
   double expansion_cue_period_s = 0.5;
   // Only for tau below this (s): at 20 s the rate is 0.05 /s, half its std.
   double expansion_cue_max_ttc_s = 20.0;
-  // Only when the state closes along the optical axis by this much (m/s):
-  // below, tau = Z / c is too steep in c for a linearised update.
+  // Only when the state closes along the optical axis by this much (m/s),
+  // and when the closing speed's own standard deviation is below this
+  // fraction of it: dtau/dV_Z = Z / c^2, so with c uncertain to more than
+  // a third tau = Z / c is too curved over the uncertainty for a linearised
+  // update (one cue would move V_Z by metres per second on a guess).
   double expansion_cue_min_closing_mps = 0.5;
+  double expansion_cue_max_closing_rel_std = 0.3;
   // Cue updates whose squared Mahalanobis distance (1 dof) exceeds this are
   // rejected (counted): 6.63 is the 0.99 quantile.
   double expansion_cue_gate_chi2 = 6.63;
@@ -185,6 +209,9 @@ struct ObstacleStateCounters {
   std::uint32_t steps = 0;                 // accepted steps
   std::uint32_t refused_steps = 0;         // non-finite or non-increasing time, non-finite telemetry
   std::uint32_t rejected_tracks = 0;       // non-finite or empty boxes, unknown class
+  std::uint32_t border_boxes = 0;          // boxes cut by the image border: not used
+  std::uint32_t gated_boxes = 0;           // boxes outside bearing_gate_chi2: not used
+  std::uint32_t restarts = 0;              // states restarted after restart_after_gated_boxes
   std::uint32_t refused_births = 0;        // the table was full
   std::uint32_t births = 0;
   std::uint32_t dropped_stale = 0;         // track not reported for track_timeout_s
@@ -221,6 +248,7 @@ class ObstacleStateEstimator {
     Eigen::Matrix3d ned_from_camera = Eigen::Matrix3d::Identity();  // the axes the filter is in
     double birth_t_s = 0.0, last_t_s = 0.0, last_seen_t_s = 0.0, last_cue_t_s = 0.0;
     int bearing_updates = 0, expansion_updates = 0;
+    int gated_in_a_row = 0;
     bool measured = false;
     bool alive = true;
   };

@@ -5,6 +5,7 @@
 //   loom_sim approach --out DIR [--width --height --fps --speed --start --end --motion ...]
 //   loom_sim bench [--data DIR] [--frames N]
 //   loom_sim frontal-eval --seeds N --seed S --out OUT [--clips-per-kind K] [--width W --height H] [detector options]
+//   loom_sim state-eval --seeds N --seed S --out OUT [--sequences K --class C --no-expansion-cue]
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -18,6 +19,7 @@
 #include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/intruders_command.hpp"
 #include "host_sim/app/motion_eval_command.hpp"
+#include "host_sim/app/state_eval_command.hpp"
 #include "host_sim/flight/campaign.hpp"
 #include "host_sim/app/fly_command.hpp"
 #include "host_sim/replay/replay.hpp"
@@ -49,6 +51,9 @@ void usage() {
       "                        --height PX --fps HZ (30) --jobs J (2) --keep-frames --with-motion]   the frontal\n"
       "                        detector on rendered approach, passing and non-approach clips\n"
       "                        (docs/frontal-validation.md)\n"
+      "  loom_sim state-eval --out OUT [--seeds N (5) --seed S (1) --sequences K (12) --frames F (90)\n"
+      "                      --class drone|person|generic --no-expansion-cue]   obstacle states (range, velocity)\n"
+      "                      against the intruder scenes' truth, by distance (docs/obstacle-state.md)\n"
       "detector options (replay, demo, frontal-eval): --paper --feature sift|orb|brisk|akaze --interval-frames N\n"
       "  --interval-s S --ttc-threshold-s S --relative-ttc-threshold-s S (0: off) --no-in-path --noise-sigmas Z --ratio R\n"
       "  --area-threshold A --size-threshold S --camera-fov-deg D (diagonal field of view of the camera)\n"
@@ -123,6 +128,7 @@ int main(int argc, char** argv) {
   if (std::strcmp(command, "frontal-eval") == 0)
     return loom::host::run_frontal_eval_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "motion-eval") == 0) return loom::host::run_motion_eval_command(args);
+  if (std::strcmp(command, "state-eval") == 0) return loom::host::run_state_eval_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "bench") == 0) {
     loom::host::BenchOptions options;
     options.data_dir = args.get("--data", LOOM_DEFAULT_DATA_DIR);

@@ -283,6 +283,15 @@ double SmoothLaw::at(double t_s) const {
   return offset + rate * t_s + amplitude * std::sin(2.0 * kPi * hz * t_s + phase_rad);
 }
 
+double SmoothLaw::rate_at(double t_s) const {
+  const double w = 2.0 * kPi * hz;
+  return rate + amplitude * w * std::cos(w * t_s + phase_rad);
+}
+
+Vec3 camera_velocity_at(const CameraPath& path, double t_s) {
+  return Vec3{path.x_m.rate_at(t_s), path.y_m.rate_at(t_s), path.z_m.rate_at(t_s)};
+}
+
 CameraState camera_state_at(const CameraPath& path, double t_s) {
   CameraState state;
   state.position_m = Vec3{path.x_m.at(t_s), path.y_m.at(t_s), path.z_m.at(t_s)};

@@ -94,6 +94,8 @@ struct SmoothLaw {
   double hz = 0.0;
   double phase_rad = 0.0;
   double at(double t_s) const;
+  // d/dt of at(t_s): rate + 2 pi hz amplitude cos(2 pi hz t + phase).
+  double rate_at(double t_s) const;
 };
 
 // Camera path: position in metres, angles in radians. pan + turns right
@@ -109,6 +111,10 @@ struct CameraState {
   double world_from_camera[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 };
 CameraState camera_state_at(const CameraPath& path, double t_s);
+// The camera's velocity in the world (m/s), the derivative of its position
+// laws: the own motion an estimator is given (the truth, as the autopilot's
+// velocity would be).
+Vec3 camera_velocity_at(const CameraPath& path, double t_s);
 // Camera coordinates of a world point, and back.
 Vec3 to_camera(const CameraState& camera, const Vec3& world_m);
 Vec3 to_world(const CameraState& camera, const Vec3& camera_m);

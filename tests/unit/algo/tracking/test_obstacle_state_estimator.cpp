@@ -401,3 +401,49 @@ TEST_CASE("obstacle state: the same inputs give the same bytes, whatever the ord
     CHECK(fo[i].position_covariance_ned_m2 == bo[i].position_covariance_ned_m2);
   }
 }
+
+TEST_CASE("obstacle state: a box cut by the image border is not used; boxes the filter cannot explain restart it") {
+  ObstacleStateEstimatorConfig config = camera_config();
+  config.camera.width_px = kWidthPx;
+  config.camera.height_px = kHeightPx;
+  ObstacleStateEstimator est(config);
+  VehicleMotion v;
+  TrackReport t;
+  t.id = 3;
+  t.cx_px = 4.0f;  // a 12 px box reaching past x = 0: entering the view
+  t.cy_px = 120.0f;
+  t.w_px = t.h_px = 12.0f;
+  t.updated = true;
+  REQUIRE(est.step(0.1, v, one(t), {}, nullptr));
+  CHECK(est.state_count() == 0);  // no state from a cut box
+  CHECK(est.counters().border_boxes == 1);
+  t.cx_px = 160.0f;  // whole: a state
+  REQUIRE(est.step(0.2, v, one(t), {}, nullptr));
+  REQUIRE(est.state_count() == 1);
+  ObstacleStateReports out;
+  t.cx_px = 317.0f;  // cut at the right border: predicted only
+  REQUIRE(est.step(0.3, v, one(t), {}, &out));
+  REQUIRE(out.size() == 1);
+  CHECK_FALSE(out[0].measured);
+  CHECK(out[0].bearing_updates == 1);
+  CHECK(est.counters().border_boxes == 2);
+  // A box jumping across the image and growing fourfold: outside the gate,
+  // not used; after restart_after_gated_boxes of them the state restarts
+  // from the box (at the prior size's range of the new angular size).
+  t.cx_px = 60.0f;
+  t.w_px = t.h_px = 48.0f;
+  double t_s = 0.3;
+  for (int k = 1; k < config.restart_after_gated_boxes; ++k) {
+    t_s += 0.1;
+    REQUIRE(est.step(t_s, v, one(t), {}, &out));
+    CHECK_FALSE(out[0].measured);
+  }
+  CHECK(est.counters().gated_boxes == static_cast<std::uint32_t>(config.restart_after_gated_boxes - 1));
+  CHECK(est.counters().restarts == 0);
+  t_s += 0.1;
+  REQUIRE(est.step(t_s, v, one(t), {}, &out));
+  CHECK(est.counters().restarts == 1);
+  CHECK(out[0].measured);
+  const double expected_range_m = config.drone_prior.size_m() / (48.0 / kFocalPx);
+  CHECK(out[0].relative_position_ned_m.x() == doctest::Approx(expected_range_m).epsilon(1e-6));
+}

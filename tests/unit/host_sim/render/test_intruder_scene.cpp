@@ -245,3 +245,19 @@ TEST_CASE("a rendered intruder recording replays through RecordedCamera and its 
   const std::string scene((std::istreambuf_iterator<char>(scene_file)), std::istreambuf_iterator<char>());
   CHECK(scene.find("objects = " + std::to_string(s.object_count)) != std::string::npos);
 }
+
+TEST_CASE("intruder scene: the camera's velocity is the derivative of its position laws") {
+  IntruderSetSpec spec;
+  IntruderSequence sequence;
+  std::string error;
+  REQUIRE(make_intruder_sequence(spec, 2, &sequence, &error));
+  const double h = 1e-5;
+  for (double t : {0.0, 0.7, 1.9, 2.95}) {
+    const Vec3 v = camera_velocity_at(sequence.camera, t);
+    const Vec3 a = camera_state_at(sequence.camera, t - h).position_m;
+    const Vec3 b = camera_state_at(sequence.camera, t + h).position_m;
+    CHECK(v.x == doctest::Approx((b.x - a.x) / (2 * h)).epsilon(1e-6).scale(1e-6));
+    CHECK(v.y == doctest::Approx((b.y - a.y) / (2 * h)).epsilon(1e-6).scale(1e-6));
+    CHECK(v.z == doctest::Approx((b.z - a.z) / (2 * h)).epsilon(1e-6).scale(1e-6));
+  }
+}
