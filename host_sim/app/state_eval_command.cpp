@@ -186,7 +186,7 @@ bool parse_class(const std::string& name, ObstacleClass* out) {
 int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   static const char* const kKnown[] = {"--out",   "--seeds", "--seed",  "--sequences",        "--frames", "--width",
                                        "--height", "--class", "--data", "--no-expansion-cue", "--speed-std-mps",
-                                       "--accel-psd", "--size-m", nullptr};
+                                       "--accel-psd", "--size-m", "--camera-speed-mps", "--size-noise", "--bearing-noise", nullptr};
   const std::string unknown = args.first_unknown(kKnown);
   const std::string out = args.get("--out", "");
   const int seeds = static_cast<int>(args.get_double("--seeds", 5));
@@ -198,6 +198,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   spec.width_px = static_cast<int>(args.get_double("--width", spec.width_px));
   spec.height_px = static_cast<int>(args.get_double("--height", spec.width_px * 3 / 4));
   spec.frames = static_cast<int>(args.get_double("--frames", spec.frames));
+  spec.max_forward_speed_mps = args.get_double("--camera-speed-mps", spec.max_forward_speed_mps);
   ObstacleStateEstimatorConfig config;
   const std::string class_name = args.get("--class", "drone");
   std::string error;
@@ -211,6 +212,8 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
     return 2;
   }
   config.expansion_cue_enabled = !args.has("--no-expansion-cue");
+  config.filter.angular_size_noise = args.get_double("--size-noise", config.filter.angular_size_noise);
+  config.filter.bearing_noise = args.get_double("--bearing-noise", config.filter.bearing_noise);
   // The chosen class's priors, for sensitivity runs (docs/obstacle-state.md).
   ObstacleClassPrior& prior = config.default_class == ObstacleClass::kPerson  ? config.person_prior
                               : config.default_class == ObstacleClass::kDrone ? config.drone_prior
@@ -329,10 +332,11 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   }
   std::string text;
   append(&text,
-         "# loom_sim state-eval: %d seeds (from %d) x %d sequences x %d frames (%dx%d, %.0f Hz), %d objects; truth boxes\n"
+         "# loom_sim state-eval: %d seeds (from %d) x %d sequences x %d frames (%dx%d, %.0f Hz, camera forward speed <= %.1f "
+         "m/s), %d objects; truth boxes\n"
          "# -> tracker -> obstacle state estimator (class %s: size %.2f m +-%.0f %%, speed std %.2f m/s, accel PSD "
          "%.3g m^2/s^3; expansion cue %s); the camera's true velocity and attitude\n",
-         seeds, first_seed, sequences, spec.frames, spec.width_px, spec.height_px, spec.fps, objects,
+         seeds, first_seed, sequences, spec.frames, spec.width_px, spec.height_px, spec.fps, spec.max_forward_speed_mps, objects,
          class_name.c_str(), prior.size_m(), 100.0 * prior.size_rel_std, prior.speed_std_mps,
          prior.accel_psd_m2_per_s3, config.expansion_cue_enabled ? "on" : "off");
   append(&text,

@@ -31,13 +31,12 @@ constexpr int kMinFramesInView = 10;
 constexpr double kSizeMarginLow = 1.25;
 constexpr double kSizeMarginHigh = 0.8;
 
-// Camera height above the ground, distance of the backdrop and forward
-// speed (see make_intruder_sequence): far background, moderate translation.
+// Camera height above the ground and distance of the backdrop (see
+// make_intruder_sequence; the forward speed is the spec's): far background.
 constexpr double kAltitudeMin_m = 30.0;
 constexpr double kAltitudeMax_m = 80.0;
 constexpr double kBackdropDistanceMin_m = 150.0;
 constexpr double kBackdropDistanceMax_m = 300.0;
-constexpr double kMaxForwardSpeed_mps = 0.8;
 
 // Independent streams: the static variant draws the same camera and background.
 constexpr std::uint64_t kCameraStream = 0x43414D455241ull;
@@ -272,6 +271,9 @@ bool validate(const IntruderSetSpec& spec, std::string* error) {
     return fail(error, "frames per sequence outside 1 .. cap::kMaxRecordingFrames");
   }
   if (!(spec.noise_sigma >= 0.0 && spec.noise_sigma <= 255.0)) return fail(error, "noise_sigma outside [0, 255]");
+  if (!(spec.max_forward_speed_mps >= 0.0 && spec.max_forward_speed_mps <= 30.0)) {
+    return fail(error, "max_forward_speed_mps outside [0, 30]");
+  }
   if (!(spec.min_object_px >= 2.0 && spec.max_object_px >= 2.0 * spec.min_object_px)) {
     return fail(error, "object sizes need min_object_px >= 2 and max_object_px >= 2 * min_object_px");
   }
@@ -355,7 +357,7 @@ bool make_intruder_sequence(const IntruderSetSpec& spec, int index, IntruderSequ
   // "Rendered intruder set"). The rotations (pan, tilt, roll) are as large
   // as before: they are a homography at any depth.
   path.z_m = draw_law(&rng, 0.0, 0.0, 0.1);
-  path.z_m.rate = rng.uniform(0.0, kMaxForwardSpeed_mps);  // forward flight
+  path.z_m.rate = rng.uniform(0.0, spec.max_forward_speed_mps);  // forward flight
   path.x_m = draw_law(&rng, 0.0, 0.25, 0.1);
   path.y_m = draw_law(&rng, 0.0, 0.05, 0.05);
   // Pan limited so it stays within about +-35 deg of the backdrop's normal.

@@ -82,6 +82,12 @@ struct IntruderSetSpec {
   double noise_sigma = 1.5;  // grey levels
   double min_object_px = 8.0;   // longer side of an object's unclipped box, whenever in view
   double max_object_px = 60.0;
+  // The camera's forward speed is drawn in [0, this] (m/s). 0.8 m/s keeps
+  // the background's image motion one homography (seed 001's detector
+  // assumption, see intruder_scene.cpp); the obstacle-state evaluation
+  // (loom_sim state-eval) raises it to give the estimator own motion to
+  // range against, and uses only the truth boxes.
+  double max_forward_speed_mps = 0.8;
 };
 
 bool validate(const IntruderSetSpec& spec, std::string* error);
