@@ -5,9 +5,12 @@
 // OpenCV calls through a ForeignCallObserver so the two are told apart.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
+#include "algo/tracking/multi_target_tracker.hpp"
+#include "algo/tracking/obstacle_state_estimator.hpp"
 #include "firmware/detection_app.hpp"
 #include "hal/sim/recording_autopilot.hpp"
 #include "heap_counter.hpp"
@@ -121,4 +124,40 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
   const long growth = static_cast<long>(in_use_end) - static_cast<long>(in_use_start);
   CHECK(growth <= 64 * 1024);
   CHECK(app->pools().refused_total() == 0);
+}
+
+TEST_CASE("the tracker and the obstacle state estimator make no heap allocation while they run") {
+  if (!loom::test::heap_hooks_active()) {
+    MESSAGE("skipped: sanitizer build owns malloc, so heap calls cannot be counted here");
+    return;
+  }
+  // Built before counting (the "init"); then 300 frames of two moving boxes,
+  // births, coasting, a timeout and a full table's refusals, counted.
+  loom::ObstacleStateEstimatorConfig config;
+  config.camera = loom::CameraIntrinsics{300.0, 300.0, 160.0, 120.0, 320.0, 240.0};
+  auto tracker = std::make_unique<loom::MultiTargetTracker>();
+  auto estimator = std::make_unique<loom::ObstacleStateEstimator>(config);
+  auto tracks = std::make_unique<loom::TrackReports>();
+  auto states = std::make_unique<loom::ObstacleStateReports>();
+  loom::test::reset_heap_counts();
+  int reported = 0;
+  for (int k = 1; k <= 300; ++k) {
+    const double t_s = k / 30.0;
+    loom::BoundingBox boxes[2];
+    const float x = 40.0f + 0.6f * static_cast<float>(k % 200), size = 10.0f + 0.05f * static_cast<float>(k % 200);
+    boxes[0] = loom::BoundingBox{x, 100.0f, x + size, 100.0f + size};
+    boxes[1] = loom::BoundingBox{250.0f - x * 0.5f, 60.0f, 262.0f - x * 0.5f, 70.0f};
+    const std::size_t n = (k / 50) % 2 == 0 ? 2u : 1u;  // the second box comes and goes
+    tracker->step(t_s, loom::Span<const loom::BoundingBox>(boxes, n), tracks.get());
+    loom::VehicleMotion vehicle;
+    vehicle.velocity_ned_mps = Eigen::Vector3d(2.0, 0.3, 0.0);
+    vehicle.position_ned_m = t_s * vehicle.velocity_ned_mps;
+    vehicle.yaw_rad = 0.1 * std::sin(t_s);
+    REQUIRE(estimator->step(t_s, vehicle, loom::Span<const loom::TrackReport>(tracks->data(), tracks->size()), {},
+                            states.get()));
+    reported += static_cast<int>(states->size());
+  }
+  CHECK(reported > 0);
+  CHECK(estimator->counters().births >= 2);
+  CHECK(loom::test::heap_counts().project_calls == 0);
 }
