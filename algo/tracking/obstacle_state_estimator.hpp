@@ -47,10 +47,14 @@
 //       tracker's expansion rate is made from the same boxes the EKF sees,
 //       so it is not independent evidence: it is applied at most once per
 //       expansion_cue_period_s (about the box filter's memory, so successive
-//       cue updates share few boxes) and only when closing and tau is below
-//       expansion_cue_max_ttc_s (beyond, the rate is noise). It matters most
-//       at a track's start, when the tracker's filter has seen the tentative
-//       frames the EKF has not. Why tau = Z / (w_Z - V_Z) and not a
+//       cue updates share few boxes), only when tau is below
+//       expansion_cue_max_ttc_s (beyond, the rate is noise) and only when the
+//       state closes by expansion_cue_min_closing_mps with that closing
+//       speed known to expansion_cue_max_closing_rel_std of itself (else the
+//       linearised update is meaningless, see there). At a track's start it
+//       carries the tentative frames the EKF has not seen, when the class's
+//       speed prior is tight enough for the closing condition (generic:
+//       0.5 m/s against an own speed of 1.7 m/s or more). Why tau = Z / (w_Z - V_Z) and not a
 //       pseudo-measurement Z = w_Z tau of an assumed-static obstacle: the
 //       latter pulls an obstacle flying at the vehicle (V_Z < 0) to a fraction
 //       w_Z / (w_Z - V_Z) of its range, and re-applies the same "static"
