@@ -82,6 +82,12 @@ struct IntruderSetSpec {
   double noise_sigma = 1.5;  // grey levels
   double min_object_px = 8.0;   // longer side of an object's unclipped box, whenever in view
   double max_object_px = 60.0;
+  // The camera's forward speed is drawn in [0, this] (m/s). 0.8 m/s keeps
+  // the background's image motion one homography (seed 001's detector
+  // assumption, see intruder_scene.cpp); the obstacle-state evaluation
+  // (loom_sim state-eval) raises it to give the estimator own motion to
+  // range against, and uses only the truth boxes.
+  double max_forward_speed_mps = 0.8;
 };
 
 bool validate(const IntruderSetSpec& spec, std::string* error);
@@ -94,6 +100,8 @@ struct SmoothLaw {
   double hz = 0.0;
   double phase_rad = 0.0;
   double at(double t_s) const;
+  // d/dt of at(t_s): rate + 2 pi hz amplitude cos(2 pi hz t + phase).
+  double rate_at(double t_s) const;
 };
 
 // Camera path: position in metres, angles in radians. pan + turns right
@@ -109,6 +117,10 @@ struct CameraState {
   double world_from_camera[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 };
 CameraState camera_state_at(const CameraPath& path, double t_s);
+// The camera's velocity in the world (m/s), the derivative of its position
+// laws: the own motion an estimator is given (the truth, as the autopilot's
+// velocity would be).
+Vec3 camera_velocity_at(const CameraPath& path, double t_s);
 // Camera coordinates of a world point, and back.
 Vec3 to_camera(const CameraState& camera, const Vec3& world_m);
 Vec3 to_world(const CameraState& camera, const Vec3& camera_m);
