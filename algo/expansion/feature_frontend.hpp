@@ -25,7 +25,12 @@ enum class SiftDescriptor : std::uint8_t {
 
 struct FeatureConfig {
   FeatureKind kind = FeatureKind::kSift;
-  int max_keypoints = 500;             // strongest kept (<= cap::kMaxKeypointsPerFrame)
+  // The strongest kept (<= cap::kMaxKeypointsPerFrame). A compute budget,
+  // not a detection threshold: matching costs rungs x N^2 distances, and at
+  // 300 a texture-rich 640x480 view detects in about 10 ms (16 ms at 500),
+  // leaving the frame period room for the motion task. The development
+  // frames have 97-225 keypoints (median per sequence): they are not cut.
+  int max_keypoints = 300;
   // OpenCV default 0.04. Low-texture obstacles (a glass wall, a dark car,
   // a walker's jacket) give few keypoints: every value from 0.01 to 0.03
   // scores the same on the development data, 0.035 loses both approaches
