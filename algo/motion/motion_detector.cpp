@@ -308,8 +308,11 @@ MotionFrameStatus MotionDetector::fit_background(MotionDiagnostics* d) {
                      config_.lk_min_eigen_threshold, config_.lk_window_px, predict ? corner_guess_ : nullptr,
                      config_.lk_predicted_max_level);
   MotionFrameStatus status = fit_tracked_corners(d);
-  if (predict && (status != MotionFrameStatus::kOk || 2 * d->tracked < n)) {
-    // The camera's motion changed more than the shallow search follows: the seed's full search.
+  if (predict && (status != MotionFrameStatus::kOk || 2 * d->inliers < n)) {
+    // The camera's motion changed more than the shallow search follows (a
+    // right prediction leaves most corners on the background, inliers of
+    // G_t; a wrong one leaves them on a wrong texture period or lost): the
+    // seed's full search, from the unmoved corners.
     ++prediction_fallbacks_;
     d->tracked = track(prev, cur, corners_.data(), n, corner_tracks_.data(), corner_ok_.data(),
                        config_.lk_min_eigen_threshold, config_.lk_window_px);

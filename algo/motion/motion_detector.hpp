@@ -101,7 +101,7 @@ struct MotionDetectorConfig {
   // (an angular acceleration, a few px at 320). The search then needs only
   // this many levels above the base: a 15 px window at 1 level follows a
   // prediction error of about 20 px. Where the prediction fails (a jerk:
-  // fewer than half the corners tracked, or no homography), the frame is
+  // fewer than half the corners inliers of G_t, or no homography), the frame is
   // tracked again from the unmoved points over lk_max_level levels,
   // counted (MotionDetector::prediction_fallbacks). -1: no prediction (the
   // seed's LK, every level, every frame). Over the five intruder seeds and

@@ -122,9 +122,11 @@ void report_replay(const fw::DetectionApp& app, const ReplaySummary& summary, st
                summary.first_obstacle_frame, summary.dropped_frames, summary.capture_gaps);
   std::fprintf(report,
                "timing per frame (host): detect median %.2f ms p90 %.2f ms; motion+track median %.2f ms p90 %.2f ms "
-               "(%u motion frames, %u without a background model); tracks.csv rows=%d\n",
+               "(%u motion frames, %u without a background model, %u full LK searches after a failed "
+               "prediction); tracks.csv rows=%d\n",
                summary.detect_median_ms, summary.detect_p90_ms, summary.motion_track_median_ms,
-               summary.motion_track_p90_ms, c.motion_frames, c.motion_failures, summary.track_rows);
+               summary.motion_track_p90_ms, c.motion_frames, c.motion_failures,
+               app.motion_detector().prediction_fallbacks(), summary.track_rows);
   std::fprintf(report,
                "whole frame (capture .. log, one tick) median %.2f ms p90 %.2f ms max %.2f ms; tick overruns %u of %u "
                "ticks at the camera period\n",

@@ -63,6 +63,14 @@ TEST_CASE("replay writes one detections.csv row per frame, pictures of flagged f
   for (const char* column : {"frame", "t_s", "matches", "ratio_mkp", "ratio_c", "ttc_s", "obstacle", "hover"})
     CHECK(rows[0].find(column) != std::string::npos);
   CHECK(summary.frames == loom::host::frame_count(spec));
+  // The whole frame (one tick, every task) takes at least what its detect
+  // task took; every tick of the run is counted, one per frame and the
+  // one that met the end of the recording.
+  CHECK(summary.frame_median_ms >= summary.detect_median_ms);
+  CHECK(summary.frame_p90_ms >= summary.frame_median_ms);
+  CHECK(summary.frame_max_ms >= summary.frame_p90_ms);
+  CHECK(summary.ticks == unsigned(summary.frames) + 1);
+  CHECK(summary.tick_overruns <= summary.ticks);
   CHECK(summary.obstacle_frames > 0);
   CHECK(summary.pictures == summary.obstacle_frames);
   char picture[64];

@@ -289,3 +289,47 @@ TEST_CASE("bad input is refused with a status: wrong size, null view, non-increa
   CHECK_FALSE(detector->init(MotionDetectorConfig{}, 160, 120, &arena));
   CHECK_FALSE(detector->initialised());
 }
+
+namespace {
+// The background alone seen by a camera at offset (ox, oy) px.
+Image render_background_at(int w, int h, double ox, double oy) {
+  Image image(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      image.at(x, y) = static_cast<std::uint8_t>(std::lround(std::fmin(255.0, std::fmax(0.0, background(x + ox, y + oy)))));
+  return image;
+}
+}  // namespace
+
+TEST_CASE("predicted LK starts: a steady camera motion needs no full search; a jerk falls back to it, counted, with the seed's result") {
+  constexpr int kW = 192, kH = 144;
+  REQUIRE(MotionDetectorConfig{}.lk_predicted_max_level >= 0);
+  MotionDetectorConfig seed_search;
+  seed_search.lk_predicted_max_level = -1;
+  Fixture f(kW, kH), g(kW, kH, seed_search);
+  // Steady 2 px a frame: G_{t-1} predicts every frame to within LK's precision.
+  double ox = 0.0;
+  for (int k = 0; k < 6; ++k, ox += 2.0) {
+    const Image frame = render_background_at(kW, kH, ox, 0.0);
+    const MotionFrameStatus status = f.step(frame, k / 30.0);
+    g.step(frame, k / 30.0);
+    if (k >= 2) {
+      CHECK(status == MotionFrameStatus::kOk);
+      CHECK(f.diagnostics.inliers * 10 >= f.diagnostics.corners * 8);  // most corners on the background
+      CHECK(f.detections.empty());
+    }
+  }
+  CHECK(f.detector->prediction_fallbacks() == 0);
+  // A jerk: the view moves 26 px in one frame after 2 px a frame; the
+  // prediction is 24 px off, beyond one level of a 15 px window.
+  const Image jerk = render_background_at(kW, kH, ox + 24.0, 0.0);
+  const MotionFrameStatus predicted = f.step(jerk, 6 / 30.0);
+  const MotionFrameStatus full = g.step(jerk, 6 / 30.0);
+  CHECK(f.detector->prediction_fallbacks() == 1);
+  CHECK(g.detector->prediction_fallbacks() == 0);
+  // After the fallback the frame is the seed's search: the same status, fit and boxes.
+  CHECK(predicted == full);
+  CHECK(f.diagnostics.tracked == g.diagnostics.tracked);
+  CHECK(f.diagnostics.inliers == g.diagnostics.inliers);
+  CHECK(f.detections.size() == g.detections.size());
+}
