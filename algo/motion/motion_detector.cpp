@@ -339,6 +339,7 @@ MotionFrameStatus MotionDetector::fit_tracked_corners(MotionDiagnostics* d) {
   d->fit_status = fit.status;
   d->inliers = fit.inliers;
   d->fit_rms_px = fit.rms_error_px;
+  last_fit_rms_px_ = fit.rms_error_px;
   if (!fit.ok()) return MotionFrameStatus::kBackgroundFitFailed;
   g_t_ = fit.H;
   have_g_t_ = true;
@@ -538,7 +539,8 @@ void MotionDetector::prune(const Homography& g_t, const Point2f* from, const Poi
                            int n, bool two_interval) {
   kept_from_.clear();
   kept_to_.clear();
-  const float t = static_cast<float>(config_.motion_difference_threshold_px2);
+  const double noise = config_.difference_noise_sigmas * last_fit_rms_px_;
+  const float t = static_cast<float>(std::max(config_.motion_difference_threshold_px2, noise * noise));
   for (int i = 0; i < n; ++i) {
     if (ok != nullptr && ok[i] == 0) continue;
     const Point2f& p = from[i];

@@ -175,6 +175,12 @@ struct MotionDetectorConfig {
   // while a walker (1-3 px/frame at 320 px and 30 Hz) stays. T = 0.5
   // trades 4 points of precision for 2 of recall on vtest_a.
   double motion_difference_threshold_px2 = 1.0;
+  // The same threshold from this frame's own noise: T_frame = max(T,
+  // (difference_noise_sigmas * rms)^2), rms the background fit's transfer
+  // error (px, measured on this frame's inliers). A frame whose background
+  // fits worse (parallax, blur, a rolling shutter) then needs a larger
+  // motion difference. 0: the fixed T alone.
+  double difference_noise_sigmas = 0.0;
   // b.iii over two frame intervals. Each point P_{t-1} on B is also tracked
   // back into F_{t-2}, and its own displacement from t-2 to t is
   // D2 = (L_t - g_t) - (L_{t-2} - g_{t-2}), g_{t-2} = G_{t-1}^-1 P_{t-1}:
@@ -449,6 +455,7 @@ class MotionDetector {
 
   std::uint32_t pyramid_reallocations_ = 0;
   std::uint32_t prediction_fallbacks_ = 0;
+  double last_fit_rms_px_ = 0;  // this frame's background fit (MotionDetectorConfig::difference_noise_sigmas)
 };
 
 }  // namespace loom

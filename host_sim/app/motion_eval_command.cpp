@@ -162,7 +162,7 @@ int run_motion_eval_command(const CliArgs& args) {
   static const char* const kKnown[] = {"--recording", "--out", "--iou-threshold", "--min-size-px", "--max-gap-frames",
                                        "--fps", "--score-only", "--two-interval", "--lk-min-window-px", "--max-corners",
                                        "--lk-max-level", "--no-lk-prediction",
-                                       "--moving-lk-predicted-level", nullptr};
+                                       "--moving-lk-predicted-level", "--difference-sigmas", nullptr};
   const std::string unknown = args.first_unknown(kKnown);
   const std::string recording = args.get("--recording", "");
   const std::string out = args.get("--out", "");
@@ -205,6 +205,8 @@ int run_motion_eval_command(const CliArgs& args) {
       options.motion.lk_max_level = static_cast<int>(args.get_double("--lk-max-level", options.motion.lk_max_level));
       options.motion.moving_lk_predicted_max_level = static_cast<int>(
           args.get_double("--moving-lk-predicted-level", options.motion.moving_lk_predicted_max_level));
+      options.motion.difference_noise_sigmas =
+          args.get_double("--difference-sigmas", options.motion.difference_noise_sigmas);
       if (args.has("--no-lk-prediction")) {
         options.motion.lk_predicted_max_level = -1;
         options.motion.moving_lk_predicted_max_level = -1;

@@ -333,3 +333,22 @@ TEST_CASE("predicted LK starts: a steady camera motion needs no full search; a j
   CHECK(f.diagnostics.inliers == g.diagnostics.inliers);
   CHECK(f.detections.size() == g.detections.size());
 }
+
+TEST_CASE("the noise-scaled pruning threshold: a patch moving 3 px a frame is kept at the fixed T and dropped when T is raised far above it") {
+  constexpr int kW = 192, kH = 144;
+  MotionDetectorConfig scaled;
+  scaled.difference_noise_sigmas = 1e4;  // T_frame = (1e4 x rms)^2: far above the patch's 3 px a frame
+  Fixture fixed(kW, kH), noisy(kW, kH, scaled);
+  int fixed_boxes = 0, scaled_boxes = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Image frame = render(kW, kH, k, 40.0 + 3.0 * k, 50.0 + 1.5 * k);
+    fixed.step(frame, k / 30.0);
+    noisy.step(frame, k / 30.0);
+    if (k < 2) continue;
+    REQUIRE(noisy.diagnostics.fit_rms_px > 0.0);  // the scale exists: the fit has a residual
+    fixed_boxes += static_cast<int>(fixed.detections.size());
+    scaled_boxes += static_cast<int>(noisy.detections.size());
+  }
+  CHECK(fixed_boxes >= 5);
+  CHECK(scaled_boxes == 0);
+}
