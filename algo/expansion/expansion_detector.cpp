@@ -25,6 +25,7 @@ ExpansionDetectorConfig ExpansionDetectorConfig::paper() {
   c.growth_margin = 0.0f;
   c.ttc_threshold_s = 0.0;
   c.relative_ttc_threshold_s = 0.0;
+  c.fill_ttc_threshold_s = 0.0;
   c.expansion_consensus = false;
   c.require_in_path = false;
   c.noise_sigmas = 0.0;

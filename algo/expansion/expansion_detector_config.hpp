@@ -103,6 +103,22 @@ struct ExpansionDetectorConfig {
   // walker); <= 0 turns the test off.
   double relative_ttc_threshold_s = 2.0;
   double min_relative_expansion = 0.2;
+  // Departure ("filling"): a set whose current hull covers at least half
+  // of the ROI is in the flight path (the ROI is the path), and it has no
+  // background left to loom against: a wall wider than the view expands
+  // like everything else, at a time to contact the closing test only
+  // flags when it is too late to turn (0.2 s). Such a set is flagged at
+  // the closing test's thresholds for fill_ttc_threshold_s: 0.7 s leaves
+  // the avoidance the time a turn away needs at 2-3 m/s. A roadside
+  // object covers one side of the ROI, not half of it; the corridor of
+  // himax/test_2 and the bicycle streets gave no such set up to 0.8 s.
+  // Evidence: the dev data score the same from 0.5 to 0.8 s (5 of 6, no
+  // false alarm; 1.0 s gives 10) and leave-one-sequence-out holds 5 of 6
+  // with 0 false alarms; on the rendered approaches over 5 seeds the wide
+  // walls are then flagged in the window (docs/size-expansion-detector.md,
+  // "Filling the path"). 0: off.
+  double fill_fraction_of_roi = 0.5;
+  double fill_ttc_threshold_s = 0.7;
 
   // --- Departures from the paper for real frames (each can be switched off) ---
   bool expansion_consensus = true;        // one expansion centre (similarity_fit.hpp)

@@ -33,6 +33,7 @@ const char* to_string(ExpansionTrigger trigger) {
     case ExpansionTrigger::kEq7: return "eq7";
     case ExpansionTrigger::kClosing: return "closing";
     case ExpansionTrigger::kLooming: return "looming";
+    case ExpansionTrigger::kFilling: return "filling";
   }
   return "?";
 }
@@ -294,6 +295,21 @@ SetVerdict judge_set(const ExpansionDetectorConfig& config, const ConsensusSetSt
         v.size_threshold = rel_size_thr;
         v.area_threshold = rel_area_thr * base;
       }
+    }
+  }
+  // "Filling": a set that covers most of the ROI is in the path whatever
+  // the rest of the view does; it is an obstacle once reached within
+  // fill_ttc_threshold_s (the closing test at that longer time to contact).
+  if (config.fill_ttc_threshold_s > 0 && interval_s > 0 && config.fill_fraction_of_roi > 0 &&
+      st.hull_cur_px2 >= config.fill_fraction_of_roi * roi_area_px2) {
+    const double linear = 1.0 + interval_s / config.fill_ttc_threshold_s;
+    const double fill_size_thr = 1.0 + size_share(config) * (linear - 1.0);
+    const double m = std::min(log_margin(area, linear * linear), log_margin(st.ratio_mkp, fill_size_thr));
+    if (v.margin < 1.0 && m >= 1.0) {
+      v.margin = m;
+      v.trigger = ExpansionTrigger::kFilling;
+      v.size_threshold = fill_size_thr;
+      v.area_threshold = linear * linear;
     }
   }
   const bool big_enough = st.hull_cur_px2 >= config.min_hull_fraction * roi_area_px2;

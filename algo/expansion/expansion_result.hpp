@@ -38,6 +38,7 @@ enum class ExpansionTrigger : std::uint8_t {
   kEq7,       // ratio(mkp) and ratio(C) at their (possibly interval-scaled) thresholds
   kClosing,   // time to contact of the set itself below ttc_threshold_s
   kLooming,   // the set expands faster than the rest of the view (relative TTC)
+  kFilling,   // the set covers most of the ROI (the path) and is reached within fill_ttc_threshold_s
 };
 const char* to_string(ExpansionTrigger trigger);
 

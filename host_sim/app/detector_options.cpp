@@ -7,7 +7,8 @@ namespace loom::host {
 const char* const kDetectorOptionNames[] = {"--paper",          "--feature",         "--interval-frames",
                                             "--interval-s",     "--ttc-threshold-s", "--ratio",
                                             "--area-threshold", "--size-threshold", "--relative-ttc-threshold-s",
-                                            "--camera-fov-deg", "--no-in-path",      "--noise-sigmas"};
+                                            "--camera-fov-deg", "--no-in-path",      "--noise-sigmas",
+                                            "--fill-ttc-s",     "--fill-fraction"};
 
 namespace {
 bool parse_feature(const std::string& s, FeatureKind* kind) {
@@ -54,6 +55,8 @@ bool detector_config_from_args(const CliArgs& args, ExpansionDetectorConfig* con
     config->relative_ttc_threshold_s = v;
   }
   if (args.has("--no-in-path")) config->require_in_path = false;
+  if (args.has("--fill-ttc-s")) config->fill_ttc_threshold_s = args.get_double("--fill-ttc-s", 0.0);
+  if (args.has("--fill-fraction")) config->fill_fraction_of_roi = args.get_double("--fill-fraction", 0.5);
   if (args.has("--noise-sigmas")) {  // 0 turns the noise tests off
     const double v = args.get_double("--noise-sigmas", -1);
     if (!(v >= 0.0) || !std::isfinite(v)) {

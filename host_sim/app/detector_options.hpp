@@ -15,6 +15,6 @@ bool detector_config_from_args(const CliArgs& args, ExpansionDetectorConfig* con
 
 // The option names above, for CliArgs::first_unknown lists.
 extern const char* const kDetectorOptionNames[];
-inline constexpr int kDetectorOptionCount = 12;
+inline constexpr int kDetectorOptionCount = 14;
 
 }  // namespace loom::host

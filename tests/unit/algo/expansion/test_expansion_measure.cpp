@@ -277,3 +277,27 @@ TEST_CASE("an object expanding faster than a slowly expanding background is flag
   c.relative_ttc_threshold_s = 0;
   CHECK_FALSE(measure(f, c, 0.1)->state);
 }
+
+TEST_CASE("a set filling the ROI, reached within the filling time, is flagged by the filling test alone") {
+  // GIVEN points over the whole 200 x 150 ROI expanding about its centre by
+  // s = 1.4 over 0.2 s: TTC = dt / (s - 1) = 0.5 s
+  const float s = 1.4f;  // TTC 0.5 s over a 0.2 s interval
+  FramePair wide = expanding_obstacle(80, Point2f{100, 75}, 90.0f, s, 5);
+  ExpansionDetectorConfig c;
+  REQUIRE(c.fill_ttc_threshold_s > 0.5);
+  // WHEN measured: the closing test (0.2 s) does not pass, no background is left to loom against
+  const auto r = measure(wide, c, 0.2);
+  // THEN the filling test flags it
+  CHECK(r->state);
+  CHECK(r->trigger == ExpansionTrigger::kFilling);
+  // AND with the filling test off nothing fires
+  ExpansionDetectorConfig off = c;
+  off.fill_ttc_threshold_s = 0;
+  CHECK_FALSE(measure(wide, off, 0.2)->state);
+  // AND the same expansion on a small patch (a fifth of the ROI) is not filling
+  FramePair small = expanding_obstacle(40, Point2f{100, 75}, 25.0f, s, 6);
+  CHECK(measure(small, c, 0.2)->trigger != ExpansionTrigger::kFilling);
+  // AND the wide set at a TTC beyond the filling time (s = 1.1: 2 s) is not flagged
+  FramePair slow = expanding_obstacle(80, Point2f{100, 75}, 90.0f, 1.1f, 7);
+  CHECK_FALSE(measure(slow, c, 0.2)->state);
+}
