@@ -41,13 +41,15 @@ constexpr int kSequencesPerSeed = 4;        // of each seed's set (360 frames)
 constexpr int kStaticSequencesPerSeed = 2;  // 180 frames a seed, 900 in all
 // The worst seed reached here over both texture sources with the defaults
 // (two_interval_difference off, moving_lk_min_window_px 7; photo: sized
-// recall 0.585, precision 0.812, MOTA 0.427, continuity 0.500; procedural:
-// 0.636, 0.853, 0.489, 0.556), minus a margin of about 0.03. The targets
-// (0.8 / 0.9 / 0.7) are missed on every one of them.
+// recall 0.585, precision 0.812, MOTA 0.427; procedural: 0.636, 0.847,
+// 0.489), minus a margin of about 0.03. The targets (0.8 / 0.9 / 0.7) are
+// missed on every one of them. Continuity is pooled over the seeds (bridged
+// gaps / gaps): a seed has 1-9 gaps, so one seed's figure is 0 or 1 on a
+// single gap and says nothing (procedural seed 4: 1 gap, not bridged).
 constexpr double kSizedRecallFloor = 0.55;
 constexpr double kSizedPrecisionFloor = 0.78;
 constexpr double kMotaFloor = 0.39;
-constexpr double kContinuityFloor = 0.47;
+constexpr double kContinuityFloor = 0.62;  // pooled: photo 0.70, procedural 0.66 reached
 // Confirmed track ids over all the static scenes of one texture source.
 // Target: none -- reached with both sources (0 and 0 over 900 frames each)
 // since the renderer filters the ground by the pixel's footprint along the
@@ -117,7 +119,8 @@ TEST_CASE("the default motion detector and tracker find and keep the rendered in
   const bool reduced = loom::test::reduced_data_run();
   if (reduced) MESSAGE("reduced run (qemu or sanitizers): one 30-frame sequence; the figures are checked by the host build");
   for (const std::string& textures : texture_sources()) {
-    double worst_recall = 1, worst_precision = 1, worst_mota = 1, worst_continuity = 1;
+    double worst_recall = 1, worst_precision = 1, worst_mota = 1;
+    double gaps = 0, bridged = 0;
     double sum_recall = 0, sum_precision = 0, sum_mota = 0;
     std::vector<double> ms;
     int seeds = 0;
@@ -139,7 +142,10 @@ TEST_CASE("the default motion detector and tracker find and keep the rendered in
       worst_recall = std::min(worst_recall, s.sized_recall);
       worst_precision = std::min(worst_precision, s.sized_precision);
       worst_mota = std::min(worst_mota, s.mota);
-      if (s.gaps > 0) worst_continuity = std::min(worst_continuity, s.continuity);
+      if (s.gaps > 0) {
+        gaps += s.gaps;
+        bridged += s.continuity * s.gaps;
+      }
       sum_recall += s.sized_recall;
       sum_precision += s.sized_precision;
       sum_mota += s.mota;
@@ -150,13 +156,14 @@ TEST_CASE("the default motion detector and tracker find and keep the rendered in
     MESSAGE(name_of(textures) << " mean over " << seeds << " seeds: sized recall " << sum_recall / seeds
                               << " precision " << sum_precision / seeds << " MOTA " << sum_mota / seeds);
     MESSAGE(name_of(textures) << " worst seed: sized recall " << worst_recall << " precision " << worst_precision
-                              << " MOTA " << worst_mota << " continuity " << worst_continuity
+                              << " MOTA " << worst_mota << "; continuity over the seeds " << bridged / gaps
                               << " (targets " << kRecallTarget << " / " << kPrecisionTarget << " / " << kMotaTarget
                               << "; checked against the floors reached)");
     CHECK(worst_recall >= kSizedRecallFloor);
     CHECK(worst_precision >= kSizedPrecisionFloor);
     CHECK(worst_mota >= kMotaFloor);
-    CHECK(worst_continuity >= kContinuityFloor);
+    REQUIRE(gaps > 0);
+    CHECK(bridged / gaps >= kContinuityFloor);
   }
 }
 
