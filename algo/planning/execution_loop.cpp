@@ -19,6 +19,16 @@ const char* to_string(ExecutionStatus s) {
   return "?";
 }
 
+const char* to_string(ExecutionCommand c) {
+  switch (c) {
+    case ExecutionCommand::kNone: return "none";
+    case ExecutionCommand::kMissionSegment: return "mission-segment";
+    case ExecutionCommand::kPlannedPath: return "planned-path";
+    case ExecutionCommand::kReactiveHold: return "reactive-hold";
+  }
+  return "?";
+}
+
 ExecutionLoop::ExecutionLoop(const VehicleModel& model, const ClRrtConfig& planner, const ExecutionConfig& config,
                              const SafetyConfig& safety, const Airspace& airspace)
     : model_(model),
@@ -51,6 +61,8 @@ bool ExecutionLoop::load_mission(const VehicleState& state, Span<const NedPoint>
 
 void ExecutionLoop::set_nominal_path(const VehicleState& state) {
   has_committed_ = false;
+  committed_is_plan_ = false;
+  reacting_ = false;
   if (waypoint_index_ >= static_cast<int>(waypoints_.size())) return;
   committed_ = CommittedPath{};
   committed_.path.origin = state.position;
@@ -100,6 +112,8 @@ bool ExecutionLoop::plan(const VehicleState& state, ExpandReport& report) {
 void ExecutionLoop::react(const VehicleState& state, const CollisionPrediction& p) {
   ++counters_.reactive_actions;
   has_committed_ = false;
+  committed_is_plan_ = false;
+  reacting_ = true;
   has_pending_ = false;
   const float altitude_m = -state.position.z_m;
   const float room_up_m = airspace_.max_altitude_m - safety_.vehicle_radius_m - altitude_m;
@@ -180,6 +194,8 @@ ExecutionOutput ExecutionLoop::step(const VehicleState& state, Span<const Predic
       committed_ = CommittedPath{};
       committed_.path = pending_;
       has_committed_ = true;
+      committed_is_plan_ = true;
+      reacting_ = false;
       has_pending_ = false;
       recheck_retries_ = 0;
       ++counters_.commits;
@@ -206,9 +222,14 @@ ExecutionOutput ExecutionLoop::step(const VehicleState& state, Span<const Predic
                                              horizon_s_, scratch_)
                          : predict_collision_hold(model_, state, hold_command_, obstacles_.span(), safety_, airspace_,
                                                   horizon_s_, scratch_);
-    if (out.prediction.collision && out.prediction.time_s <= reactive_time_s_) {
+    const bool react_now = out.prediction.collision &&
+                           (out.prediction.time_s <= reactive_time_s_ || !config_.tree_expand_enabled);
+    if (react_now) {
       react(state, out.prediction);  // lines 4-5
       out.status = ExecutionStatus::kReactive;
+    } else if (!config_.tree_expand_enabled && !has_committed_) {
+      set_nominal_path(state);  // reactive only: back on the mission's segment once clear
+      out.status = ExecutionStatus::kFollowing;
     } else if (out.prediction.collision || !has_committed_) {
       // (b) Lines 6-9.
       out.status = plan(state, out.last_expand) ? ExecutionStatus::kPlanned : ExecutionStatus::kNoPath;
@@ -218,6 +239,8 @@ ExecutionOutput ExecutionLoop::step(const VehicleState& state, Span<const Predic
   }
   out.velocity_setpoint = current_command(state);
   out.has_reference = has_committed_;
+  out.command = has_committed_ ? (committed_is_plan_ ? ExecutionCommand::kPlannedPath : ExecutionCommand::kMissionSegment)
+                               : (reacting_ ? ExecutionCommand::kReactiveHold : ExecutionCommand::kNone);
   if (has_committed_)
     out.reference_point = committed_.path.references[static_cast<std::size_t>(committed_.reference_index)];
   return out;

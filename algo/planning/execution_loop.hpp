@@ -63,6 +63,13 @@ enum class ExecutionStatus : std::uint8_t {
 };
 const char* to_string(ExecutionStatus s);
 
+// What this tick's setpoint flies (for the decision layer,
+// algo/planning/decision.hpp): the mission's own straight segment, a path
+// TreeExpand made and the check of line 11 passed, or a held setpoint
+// (the reactive action of line 5, or the hold while no path is committed).
+enum class ExecutionCommand : std::uint8_t { kNone, kMissionSegment, kPlannedPath, kReactiveHold };
+const char* to_string(ExecutionCommand c);
+
 struct ExecutionConfig {
   // From the setpoint leaving here to the autopilot acting on it (s): one
   // 10 Hz control tick.
@@ -79,6 +86,11 @@ struct ExecutionConfig {
   int max_plan_attempts_per_step = 2;   // lines 8-9, bounded
   int max_recheck_retries = 3;          // lines 12-13, bounded
   std::uint32_t seed = 1;               // the planner's ParkMiller seed (reset at load_mission)
+  // false: lines 6-17 are left out, the loop only predicts and reacts (a
+  // collision within the whole horizon climbs or descends; none flies the
+  // mission's segment): the "reactive only" policy of the encounters
+  // comparison (docs/closed-loop.md).
+  bool tree_expand_enabled = true;
 };
 
 struct ExecutionCounters {
@@ -102,6 +114,7 @@ struct ExecutionOutput {
   CollisionPrediction prediction;  // line 2 (or the check of line 11)
   ExpandReport last_expand;        // this step's TreeExpand, when one ran
   int waypoint_index = 0;
+  ExecutionCommand command = ExecutionCommand::kNone;
 };
 
 struct CommittedPath {
@@ -152,6 +165,8 @@ class ExecutionLoop {
   bool has_committed_ = false;
   PlannedPath pending_;
   bool has_pending_ = false;
+  bool committed_is_plan_ = false;  // the committed path came from TreeExpand (not the mission segment)
+  bool reacting_ = false;           // the held setpoint is line 5's reactive action
   int recheck_retries_ = 0;
   NedVelocity hold_command_;
   ObstacleSet obstacles_;

@@ -1,0 +1,84 @@
+// The decision's priority table (decision.hpp).
+#include "algo/planning/decision.hpp"
+
+namespace loom {
+
+const char* to_string(DecisionSource s) {
+  switch (s) {
+    case DecisionSource::kHover: return "hover";
+    case DecisionSource::kReactive: return "reactive";
+    case DecisionSource::kReplannedPath: return "replanned-path";
+    case DecisionSource::kFreeZone: return "free-zone";
+    case DecisionSource::kMission: return "mission";
+  }
+  return "?";
+}
+
+const char* to_string(DecisionPolicy p) {
+  switch (p) {
+    case DecisionPolicy::kStraight: return "straight";
+    case DecisionPolicy::kReactiveOnly: return "reactive_only";
+    case DecisionPolicy::kFreeZoneOnly: return "free_zone_only";
+    case DecisionPolicy::kFull: return "full";
+  }
+  return "?";
+}
+
+DecisionBranches branches_for(DecisionPolicy p) {
+  DecisionBranches b;
+  switch (p) {
+    case DecisionPolicy::kStraight: b = DecisionBranches{false, false, false, false}; break;
+    case DecisionPolicy::kReactiveOnly: b = DecisionBranches{false, true, false, false}; break;
+    case DecisionPolicy::kFreeZoneOnly: b = DecisionBranches{true, false, false, true}; break;
+    case DecisionPolicy::kFull: b = DecisionBranches{true, true, true, true}; break;
+  }
+  return b;
+}
+
+bool is_free_zone_phase(NavPhase phase) {
+  return phase == NavPhase::kAvoiding || phase == NavPhase::kAvoidHover || phase == NavPhase::kNoFreeZone ||
+         phase == NavPhase::kBackward;
+}
+
+bool is_hover_phase(NavPhase phase) {
+  return phase == NavPhase::kAvoidHover || phase == NavPhase::kNoFreeZone || phase == NavPhase::kStaleHold ||
+         phase == NavPhase::kBackward;
+}
+
+Decision decide(const DecisionInput& in, const DecisionBranches& branches) {
+  Decision d;
+  if (branches.hover && (in.hover_condition || in.perception_stale)) {
+    d.source = DecisionSource::kHover;
+    // The navigator's own hover (line 31 with the latched sidestep, the
+    // position hold of stale perception, the backward maneuver) when it is
+    // in one; else zero velocity.
+    if (in.navigator != nullptr && is_hover_phase(in.navigator->phase)) {
+      d.velocity = in.navigator->velocity.velocity;
+      d.yaw_rate_radps = in.navigator->velocity.yaw_rate_radps;
+    }
+    return d;
+  }
+  if (in.planner != nullptr) {
+    if (branches.reactive && in.planner->command == ExecutionCommand::kReactiveHold) {
+      d.source = DecisionSource::kReactive;
+      d.velocity = in.planner->velocity_setpoint;
+      return d;
+    }
+    if (branches.replanned_path && in.planner->command == ExecutionCommand::kPlannedPath) {
+      d.source = DecisionSource::kReplannedPath;
+      d.velocity = in.planner->velocity_setpoint;
+      return d;
+    }
+  }
+  if (in.navigator == nullptr) {
+    d.source = DecisionSource::kHover;  // nothing to fly: hold
+    return d;
+  }
+  d.source = branches.free_zone && is_free_zone_phase(in.navigator->phase) ? DecisionSource::kFreeZone
+                                                                           : DecisionSource::kMission;
+  d.velocity = in.navigator->velocity.velocity;
+  d.yaw_rate_radps = in.navigator->velocity.yaw_rate_radps;
+  return d;
+}
+
+}  // namespace loom
