@@ -6,11 +6,35 @@
 
 #include "algo/avoidance/avoidance_navigator.hpp"
 #include "algo/expansion/expansion_detector_config.hpp"
+#include "algo/planning/decision.hpp"
+#include "algo/planning/execution_loop.hpp"
+#include "firmware/planning_obstacles.hpp"
 #include "algo/motion/motion_detector.hpp"
 #include "algo/tracking/multi_target_tracker.hpp"
 #include "algo/tracking/track_reporting.hpp"
 
 namespace loom::fw {
+
+// The plan task (docs/planning.md, section 9): the execution loop of seed
+// 001 III.3 and its obstacles' adapters.
+struct PlanningConfig {
+  // The closed-loop model the planner simulates (VehicleModel::make at init).
+  VehicleLimits limits{};
+  GuidanceConfig guidance{};
+  float model_step_s = 0.1f;
+  ClRrtConfig rrt{};
+  ExecutionConfig execution{};  // edge_budget_per_plan is set at init from the plan row's budget
+  SafetyConfig safety{};
+  Airspace airspace{};
+  PlanningObstacleConfig obstacles{};
+  // One edge simulation with its constraint check on the target, with
+  // TreeExpand's bookkeeping (us); measured on the host at ~6 us
+  // (docs/timing-budget.md), taken 4x for a Cortex-A class target.
+  float edge_cost_us = 25.0f;
+  // The share of the plan task's budget TreeExpand may spend (the rest:
+  // line 2's prediction, the check of line 11, the adapters).
+  float tree_budget_fraction = 0.8f;
+};
 
 struct AppConfig {
   int width_px = 640;
@@ -33,6 +57,11 @@ struct AppConfig {
   // in from `detector` at init.
   bool navigation_enabled = false;
   AvoidanceNavigatorConfig navigator{};
+  // With navigation: which branches of the decision (algo/planning/decision.hpp)
+  // may fly. kFreeZoneOnly is seed 000's navigator alone (the behaviour
+  // before the planner); the plan task runs for kReactiveOnly and kFull.
+  DecisionPolicy decision_policy = DecisionPolicy::kFreeZoneOnly;
+  PlanningConfig planning{};
   // Moving obstacles: the motion-detection and tracking tasks.
   // Off: their rows stay in the table and do nothing (and no memory is
   // carved for them).

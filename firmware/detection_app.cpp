@@ -3,8 +3,10 @@
 
 #include "firmware/heap_tuning.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <new>
 
 #include <opencv2/core.hpp>
 
@@ -16,7 +18,24 @@ std::size_t DetectionApp::startup_bytes(const AppConfig& config) {
          (config.motion_enabled
               ? round_up_to_align(MotionDetector::arena_bytes_needed(config.motion, config.width_px, config.height_px))
               : 0) +
-         5 * kRegionAlign_bytes;
+         (config.navigation_enabled && uses_planner(config.decision_policy) ? round_up_to_align(sizeof(ExecutionLoop))
+                                                                            : 0) +
+         6 * kRegionAlign_bytes;
+}
+
+bool DetectionApp::uses_planner(DecisionPolicy policy) {
+  return policy == DecisionPolicy::kReactiveOnly || policy == DecisionPolicy::kFull;
+}
+
+int DetectionApp::plan_edge_budget(const PlanningConfig& planning) {
+  const double budget_us = static_cast<double>(task_row(TaskId::kPlan).budget_us) * planning.tree_budget_fraction;
+  const int attempts = std::max(planning.execution.max_plan_attempts_per_step, 1);
+  const double edges = planning.edge_cost_us > 0.0f ? budget_us / (attempts * planning.edge_cost_us) : 0.0;
+  return std::max(1, static_cast<int>(edges));
+}
+
+DetectionApp::~DetectionApp() {
+  if (planner_ != nullptr) planner_->~ExecutionLoop();  // its storage is the pools'
 }
 
 TaskFunction DetectionApp::task_function(TaskId id) {
@@ -25,6 +44,7 @@ TaskFunction DetectionApp::task_function(TaskId id) {
     case TaskId::kDetect: return &detect_task;
     case TaskId::kMotion: return &motion_task;
     case TaskId::kTrack: return &track_task;
+    case TaskId::kPlan: return &plan_task;
     case TaskId::kDecide: return &decide_task;
     case TaskId::kLog: return &log_task;
   }
@@ -90,6 +110,8 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
     nav.hover_area_per_threshold = config_.detector.hover_area_ratio / config_.detector.area_ratio_threshold;
     nav.hover_size_per_threshold = config_.detector.hover_size_ratio / config_.detector.size_ratio_threshold;
     navigator_ = AvoidanceNavigator(nav);
+    camera_intrinsics_ = nav.camera;
+    if (uses_planner(config_.decision_policy) && !init_planner()) return fail("planner region refused");
   }
 
   // The scheduler's rows from the timetable (firmware/task_table.hpp).
@@ -107,8 +129,28 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
   return true;
 }
 
+// The execution loop with its tree and trajectories, in a region of its
+// own (printed in the memory map); TreeExpand's budget from the plan row.
+bool DetectionApp::init_planner() {
+  void* memory = pools_->carve("planner", sizeof(ExecutionLoop), alignof(ExecutionLoop));
+  if (memory == nullptr) return false;
+  PlanningConfig& p = config_.planning;
+  p.execution.edge_budget_per_plan = plan_edge_budget(p);
+  if (config_.decision_policy == DecisionPolicy::kReactiveOnly) p.execution.tree_expand_enabled = false;
+  // The execution loop's tick is the plan task's period.
+  p.execution.command_latency_s =
+      static_cast<float>(task_row(TaskId::kPlan).frames_per_run / config_.camera_rate_hz);
+  const VehicleModel model = VehicleModel::make(p.limits, p.guidance, p.model_step_s);
+  planner_ = new (memory) ExecutionLoop(model, p.rrt, p.execution, p.safety, p.airspace);
+  return true;
+}
+
 bool DetectionApp::load_path(const NedPoint& start, const NedPoint* waypoints, int count) {
-  return config_.navigation_enabled && navigator_.load_path(start, waypoints, count);
+  if (!config_.navigation_enabled || !navigator_.load_path(start, waypoints, count)) return false;
+  if (planner_ == nullptr) return true;
+  VehicleState s;
+  s.position = start;
+  return planner_->load_mission(s, Span<const NedPoint>(waypoints, static_cast<std::size_t>(count)));
 }
 
 bool DetectionApp::load_hover(const NedPoint& point, double duration_s) {
@@ -229,6 +271,37 @@ void DetectionApp::track_task(void* self) {
   build_obstacle_list(app.detector_.last(), app.reported_tracks_, &app.obstacles_);
 }
 
+// Seed 001 III.3, Algorithm 2: one execution-loop step on the obstacles'
+// predictions (docs/planning.md, section 9). The frontal obstacle enters as
+// a static obstacle ahead; the moving ones come from the outside source
+// (the simulator's truth) or the interim track adapter.
+void DetectionApp::plan_task(void* self) {
+  auto& app = *static_cast<DetectionApp*>(self);
+  if (app.planner_ == nullptr) return;
+  hal::VehicleState state;
+  if (!app.autopilot_->read_state(&state) || !state.valid) {
+    ++app.counters_.plan_invalid_states;
+    app.have_plan_output_ = false;
+    return;
+  }
+  const PlanningConfig& p = app.config_.planning;
+  std::size_t n = 0;
+  const std::size_t capacity = cap::kMaxPlanningObstacles;
+  if (frontal_static_obstacle(app.detector_.last(), state, app.camera_intrinsics_, p.obstacles, &app.plan_obstacles_[0])) n = 1;
+  if (app.obstacle_source_ != nullptr) {
+    n += app.obstacle_source_->fill(app.now_s(), state, app.plan_obstacles_ + n, capacity - n);
+  } else {
+    n += tracks_to_obstacles(app.obstacles_, state, app.camera_intrinsics_, p.obstacles, app.plan_obstacles_ + n, capacity - n);
+  }
+  app.plan_obstacle_count_ = n;
+  VehicleState s;
+  s.position = NedPoint{state.position_ned_m[0], state.position_ned_m[1], state.position_ned_m[2]};
+  s.velocity = NedVelocity{state.velocity_ned_mps[0], state.velocity_ned_mps[1], state.velocity_ned_mps[2]};
+  app.plan_output_ = app.planner_->step(s, Span<const PredictedObstacle>(app.plan_obstacles_, n));
+  app.have_plan_output_ = true;
+  ++app.counters_.plan_runs;
+}
+
 void DetectionApp::decide_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
   const double now = app.now_s();
@@ -279,16 +352,27 @@ void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& sta
   in.pitch_rad = state.pitch_rad;
   in.yaw_rad = state.yaw_rad;
   in.perception_stale = stale;
-  in.result = &detector_.last();
-  in.new_result = results_made_ != results_seen_by_decide_;
+  const DecisionBranches branches = branches_for(config_.decision_policy);
+  // Without the free-zone branch the navigator flies the mission only: it
+  // is not shown the detector's results.
+  static const ExpansionResult kNoResult{};
+  in.result = branches.free_zone ? &detector_.last() : &kNoResult;
+  in.new_result = branches.free_zone && results_made_ != results_seen_by_decide_;
   results_seen_by_decide_ = results_made_;
   if (stale) ++counters_.stale_hovers;
   const NavigatorOutput out = navigator_.step(in);
+  DecisionInput d;
+  d.hover_condition = detector_.last().hover;
+  d.perception_stale = stale;
+  d.planner = have_plan_output_ ? &plan_output_ : nullptr;
+  d.navigator = &out;
+  last_decision_ = decide(d, branches);
+  ++counters_.decisions[static_cast<std::size_t>(last_decision_.source)];
   hal::VelocitySetpoint setpoint;
-  setpoint.velocity_ned_mps[0] = out.velocity.velocity.vx_mps;
-  setpoint.velocity_ned_mps[1] = out.velocity.velocity.vy_mps;
-  setpoint.velocity_ned_mps[2] = out.velocity.velocity.vz_mps;
-  setpoint.yaw_rate_radps = out.velocity.yaw_rate_radps;
+  setpoint.velocity_ned_mps[0] = last_decision_.velocity.vx_mps;
+  setpoint.velocity_ned_mps[1] = last_decision_.velocity.vy_mps;
+  setpoint.velocity_ned_mps[2] = last_decision_.velocity.vz_mps;
+  setpoint.yaw_rate_radps = last_decision_.yaw_rate_radps;
   if (autopilot_->send_velocity(schedule_clock_.now_us(), setpoint)) {
     ++counters_.setpoints_sent;
   } else {

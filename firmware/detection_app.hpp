@@ -6,16 +6,20 @@
 //   camera -> [capture] -> frame slot -> [detect]  -> ExpansionResult ----+
 //                                     -> [motion]  -> MotionDetections     |
 //                                     -> [track]   -> TrackReports -> ObstacleList
-//   [decide]: hover / continue commands, or with navigation on the
-//             AvoidanceNavigator's velocity setpoint (reads ExpansionResult)
+//   [plan]:   with a planning policy, the execution loop of seed 001 III.3
+//             (algo/planning/execution_loop) on the PredictedObstacle list
+//             of firmware/planning_obstacles (10 Hz)
+//   [decide]: hover / continue commands, or with navigation on the one
+//             decision (algo/planning/decision.hpp) over the navigator's
+//             and the planner's setpoints
 //   [log]:    the frame's results to the DetectionSink; the slot is freed
 //
 // Safe reactions: an obstacle (or the hover condition) commands hover; a
 // detection older than max_detection_age_s (perception stalled: camera
 // errors, detector overruns) commands hover too; a full frame pool drops
 // the newest frame (counted). The ObstacleList (frontal obstacle and
-// tracks) is built every frame for the sink and the tests; the decision
-// acts on the frontal detector only (docs/architecture.md, "Decision").
+// tracks) is built every frame for the sink and the tests; the decision's
+// priority table is docs/architecture.md, "Decision".
 #pragma once
 #include <cstdint>
 #include <cstdio>
@@ -58,12 +62,16 @@ struct AppCounters {
   std::uint32_t coasting_held_back = 0;  // coasting tracks not reported (track_reporting)
   std::uint32_t setpoints_sent = 0;    // closed-loop navigation
   std::uint32_t setpoints_refused = 0;
+  std::uint32_t plan_runs = 0;           // execution-loop steps (plan task)
+  std::uint32_t plan_invalid_states = 0; // plan task runs without a usable state (skipped)
+  std::uint32_t decisions[5] = {};       // decide steps per DecisionSource (hover .. mission)
 };
 
 class DetectionApp {
  public:
   DetectionApp(const hal::Clock& schedule_clock, const hal::Clock& duration_timer)
       : schedule_clock_(schedule_clock), scheduler_(schedule_clock, duration_timer) {}
+  ~DetectionApp();
   DetectionApp(const DetectionApp&) = delete;
   DetectionApp& operator=(const DetectionApp&) = delete;
 
@@ -79,6 +87,16 @@ class DetectionApp {
   bool load_path(const NedPoint& start, const NedPoint* waypoints, int count);
   bool load_hover(const NedPoint& point, double duration_s);
   const AvoidanceNavigator& navigator() const { return navigator_; }
+  // The plan task (AppConfig::decision_policy kReactiveOnly or kFull): the
+  // execution loop, in the region "planner" carved at init; null otherwise.
+  const ExecutionLoop* planner() const { return planner_; }
+  const ExecutionOutput& plan_output() const { return plan_output_; }
+  Span<const PredictedObstacle> plan_obstacles() const { return Span<const PredictedObstacle>(plan_obstacles_, plan_obstacle_count_); }
+  const Decision& last_decision() const { return last_decision_; }
+  // Replaces the interim track adapter as the planner's source of moving
+  // obstacles (the simulator's truth); null: the adapter. Not owned.
+  void set_obstacle_source(PlanningObstacleSource* source) { obstacle_source_ = source; }
+  bool planning_active() const { return planner_ != nullptr; }
   // The decision layer's list: the frontal obstacle and the tracks.
   const ObstacleList& obstacles() const { return obstacles_; }
   // The tracks reported this frame (algo/tracking/track_reporting.hpp); all_tracks()
@@ -94,6 +112,11 @@ class DetectionApp {
 
   // Bytes start-up obtains for this configuration (printed in the memory map).
   static std::size_t startup_bytes(const AppConfig& config);
+  // Whether a policy runs the plan task.
+  static bool uses_planner(DecisionPolicy policy);
+  // TreeExpand's edge simulations per plan from the plan row's budget:
+  // budget_us * tree_budget_fraction / (max_plan_attempts_per_step * edge_cost_us).
+  static int plan_edge_budget(const PlanningConfig& planning);
   void print_memory_map(std::FILE* out) const { pools_->print_memory_map(out); }
   const Scheduler& scheduler() const { return scheduler_; }
   const AppCounters& counters() const { return counters_; }
@@ -108,10 +131,12 @@ class DetectionApp {
   static void detect_task(void* self);
   static void motion_task(void* self);
   static void track_task(void* self);
+  static void plan_task(void* self);
   static void decide_task(void* self);
   static void log_task(void* self);
   void navigate(double now, bool stale, const hal::VehicleState& state, bool state_ok);
   bool fail(const char* message);
+  bool init_planner();
   double now_s() const;
 
   const hal::Clock& schedule_clock_;
@@ -138,6 +163,14 @@ class DetectionApp {
   TrackReports tracks_;
   TrackReports reported_tracks_;
   ObstacleList obstacles_;
+  ExecutionLoop* planner_ = nullptr;  // placement-new in the carved region
+  ExecutionOutput plan_output_{};
+  bool have_plan_output_ = false;
+  PredictedObstacle plan_obstacles_[cap::kMaxPlanningObstacles];
+  std::size_t plan_obstacle_count_ = 0;
+  PlanningObstacleSource* obstacle_source_ = nullptr;
+  PinholeIntrinsics camera_intrinsics_{};
+  Decision last_decision_{};
   std::uint32_t results_made_ = 0;          // detect task runs that produced a result
   std::uint32_t results_seen_by_decide_ = 0;
 

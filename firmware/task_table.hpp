@@ -7,7 +7,8 @@
 // The frame flows down the table in one tick: capture fills a pool slot,
 // detect measures the size expansion (seed 000, Algorithm 1), motion finds
 // moving obstacles (seed 001, III.1), track keeps them (seed 001, III.2),
-// decide commands the autopilot, log hands the frame's results to the sink
+// plan runs the execution loop of seed 001 III.3 (Algorithm 2) on the
+// obstacles' predictions, decide commands the autopilot, log hands the frame's results to the sink
 // and frees the slot.
 #pragma once
 #include <cstddef>
@@ -16,8 +17,8 @@
 
 namespace loom::fw {
 
-enum class TaskId : std::uint8_t { kCapture, kDetect, kMotion, kTrack, kDecide, kLog };
-inline constexpr std::size_t kTaskIdCount = 6;
+enum class TaskId : std::uint8_t { kCapture, kDetect, kMotion, kTrack, kPlan, kDecide, kLog };
+inline constexpr std::size_t kTaskIdCount = 7;
 
 struct TaskRow {
   TaskId id;
@@ -34,8 +35,14 @@ inline constexpr TaskRow kTaskTable[] = {
   {TaskId::kDetect,    "detect",  1,              30000,     1},  // describe, match, measure
   {TaskId::kMotion,    "motion",  1,              12000,     2},  // corners, LK, homography, B image, clusters
   {TaskId::kTrack,     "track",   1,               1000,     3},  // Kalman tracks, association, the obstacle list
-  {TaskId::kDecide,    "decide",  1,                500,     4},  // one command or velocity setpoint
-  {TaskId::kLog,       "log",     1,               8000,     5},  // host sinks write CSV rows and pictures
+  // plan: 10 Hz (every 3rd frame at 30 Hz), the execution loop's own tick
+  // (ExecutionConfig::command_latency_s = 0.1 s). 10 ms: one third of a
+  // camera period, spread over the two frames it skips; the planner is
+  // anytime, its TreeExpand budget is this budget in edge simulations
+  // (PlanningConfig::edge_cost_us, docs/timing-budget.md).
+  {TaskId::kPlan,      "plan",    3,              10000,     4},
+  {TaskId::kDecide,    "decide",  1,                500,     5},  // one command or velocity setpoint
+  {TaskId::kLog,       "log",     1,               8000,     6},  // host sinks write CSV rows and pictures
 };
 // clang-format on
 inline constexpr std::size_t kTaskCount = std::size(kTaskTable);
@@ -60,6 +67,13 @@ constexpr TimetableError check_timetable(const TaskRow* rows, std::size_t count)
 static_assert(check_timetable(kTaskTable, kTaskCount) == TimetableError::kOk, "the task table is malformed");
 
 const char* to_string(TimetableError error);
+
+// The row of a task (every task has one: check_timetable).
+constexpr const TaskRow& task_row(TaskId id) {
+  std::size_t i = 0;
+  while (i + 1 < kTaskCount && kTaskTable[i].id != id) ++i;
+  return kTaskTable[i];
+}
 
 // Sum of the budgets of the tasks due every frame: what one tick promises.
 constexpr std::int64_t per_frame_budget_us(const TaskRow* rows, std::size_t count) {

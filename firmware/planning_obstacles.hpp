@@ -1,0 +1,77 @@
+// The plan task's obstacles (docs/planning.md, section 9): the list of
+// PredictedObstacle (algo/planning/predicted_obstacle.hpp) the execution
+// loop checks against, built by small adapters so that the source can be
+// swapped without touching the plan task:
+//
+// - frontal_static_obstacle: the size-expansion detector's frontal
+//   obstacle (seed 000, Algorithm 1's Obs) as a static sphere in front of
+//   the vehicle. Range Z = closing speed * TTC (as the navigator sizes its
+//   sidestep, docs/avoidance.md), direction through the obstacle box's
+//   centre, radius from the box's extent at that range: the part of the ROI
+//   the free zones of Eq. 8-9 do not cover.
+// - tracks_to_obstacles (INTERIM, until the world-frame track estimator
+//   algo/tracking/obstacle_state_estimator replaces it): each reported
+//   track of seed 001 III.2 as a sphere on the bearing through its box
+//   centre at a range from its time to contact times the vehicle's closing
+//   speed along that bearing, or, when it is not closing, from a size prior
+//   (range = prior_size_m * f / box size); velocity from the range rate
+//   and the image velocity plus the vehicle's own; generous, fixed
+//   standard deviations.
+// - PlanningObstacleSource: an outside source that replaces the track
+//   adapter (the simulator's --truth-tracks fills it from the true
+//   intruder states).
+// No heap, no clocks (times are the caller's).
+#pragma once
+#include <cstddef>
+
+#include "algo/avoidance/obstacle_list.hpp"
+#include "algo/common/camera_roi.hpp"
+#include "algo/expansion/expansion_result.hpp"
+#include "algo/planning/predicted_obstacle.hpp"
+#include "hal/autopilot.hpp"
+
+namespace loom::fw {
+
+struct PlanningObstacleConfig {
+  // Frontal obstacle: range limits (m) and the speed below which TTC gives
+  // no range (m/s); the range then is default_frontal_range_m.
+  float min_frontal_range_m = 1.0f;
+  float max_frontal_range_m = 15.0f;
+  float default_frontal_range_m = 3.0f;
+  float min_closing_speed_mps = 0.3f;
+  float min_frontal_radius_m = 0.3f;
+  // The frontal obstacle's position uncertainty: a fraction of its range (TTC error).
+  float frontal_range_std_fraction = 0.2f;
+  // Tracks (interim): the size of a small drone, the range limits, the
+  // uncertainties the adapter admits to.
+  float track_size_prior_m = 0.5f;
+  float min_track_range_m = 1.0f;
+  float max_track_range_m = 40.0f;
+  float track_range_std_fraction = 0.3f;
+  float track_velocity_std_mps = 1.5f;
+  float track_accel_psd_m2_per_s3 = 1.0f;
+};
+
+// Fills up to `capacity` obstacles at the tick's time; returns how many.
+class PlanningObstacleSource {
+ public:
+  virtual ~PlanningObstacleSource() = default;
+  virtual std::size_t fill(double t_s, const hal::VehicleState& state, PredictedObstacle* out,
+                           std::size_t capacity) = 0;
+};
+
+// The unit direction (NED) of the ray through full-image pixel (u, v) from
+// a camera on the body x axis (camera z = body x, x = body y, y = body z),
+// body attitude ZYX Euler (yaw, pitch, roll).
+NedPoint camera_ray_ned(const PinholeIntrinsics& camera, float u_px, float v_px, const hal::VehicleState& state);
+
+// False when the result carries no obstacle (or the state is invalid).
+bool frontal_static_obstacle(const ExpansionResult& r, const hal::VehicleState& state, const PinholeIntrinsics& camera,
+                             const PlanningObstacleConfig& config, PredictedObstacle* out);
+
+// The tracks of `list` (not its frontal entry) into out[0..capacity); returns how many.
+std::size_t tracks_to_obstacles(const ObstacleList& list, const hal::VehicleState& state,
+                                const PinholeIntrinsics& camera, const PlanningObstacleConfig& config,
+                                PredictedObstacle* out, std::size_t capacity);
+
+}  // namespace loom::fw
