@@ -4,6 +4,7 @@
 //   loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures] [detector options]
 //   loom_sim approach --out DIR [--width --height --fps --speed --start --end --motion ...]
 //   loom_sim bench [--data DIR] [--frames N]
+//   loom_sim encounters --n N --seed S --out OUT [--truth-tracks]
 //   loom_sim frontal-eval --seeds N --seed S --out OUT [--clips-per-kind K] [--width W --height H] [detector options]
 #include <cstdio>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include "host_sim/app/bench.hpp"
 #include "host_sim/app/cli_args.hpp"
 #include "host_sim/app/detector_options.hpp"
+#include "host_sim/app/encounters_command.hpp"
 #include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/intruders_command.hpp"
 #include "host_sim/app/motion_eval_command.hpp"
@@ -44,6 +46,8 @@ void usage() {
       "                     --static]   moving-object sequences with truth boxes (default 12 x 180, 320x240)\n"
       "  loom_sim motion-eval --recording DIR --out OUT   score OUT/tracks.csv against DIR/truth.csv\n"
       "  loom_sim campaign --flights N --seed S --out OUT [--jobs J]\n"
+      "  loom_sim encounters --n N --seed S --out OUT [--truth-tracks] [--jobs J]   moving intruders, four\n"
+      "                      policies compared (docs/closed-loop.md, \"Encounters\")\n"
       "  loom_sim fly --scenario FILE --out OUT [--seed S] [--textures DIR] [--quiet]\n"
       "  loom_sim frontal-eval --out OUT [--seeds N (5) --seed S (1) --clips-per-kind K (6) --width PX (320)\n"
       "                        --height PX --fps HZ (30) --jobs J (2) --keep-frames --with-motion]   the frontal\n"
@@ -118,6 +122,8 @@ int main(int argc, char** argv) {
   if (std::strcmp(command, "replay") == 0) return run_replay_command(args);
   if (std::strcmp(command, "approach") == 0) return loom::host::run_approach_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "campaign") == 0) return loom::host::run_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "encounters") == 0)
+    return loom::host::run_encounters_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "fly") == 0) return loom::host::run_fly_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "intruders") == 0) return loom::host::run_intruders_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "frontal-eval") == 0)

@@ -10,6 +10,7 @@
 
 #include "hal/sim/closed_loop_port.hpp"
 #include "hal/sim/host_clock.hpp"
+#include "host_sim/flight/encounter.hpp"
 #include "host_sim/render/world_renderer.hpp"
 
 namespace loom::host {
@@ -245,13 +246,25 @@ FlightSample flight_sample(double t, const QuadrotorState& s, NavPhase phase, bo
 
 // The vehicle flies the period under the setpoint just sent; true when it
 // hit an object (every object it hit in that step is marked and logged).
-bool fly_period(const World& world, const WorldVec& half_body, const TickTiming& timing, QuadrotorModel* model,
-                FlightResult* result, EventLog* log) {
+bool fly_period(const World& world, const WorldVec& half_body, const TickTiming& timing, const FlightOptions& options,
+                QuadrotorModel* model, FlightResult* result, EventLog* log) {
   bool hit = false;
   for (int k = 0; k < timing.steps_per_tick && !hit; ++k) {
+    const QuadrotorState before = model->state();
     model->step(timing.step_s);
     const QuadrotorState& s = model->state();
     const WorldVec centre{s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]};
+    const double dx = s.position_ned_m[0] - before.position_ned_m[0], dy = s.position_ned_m[1] - before.position_ned_m[1],
+                 dz = s.position_ned_m[2] - before.position_ned_m[2];
+    result->path_length_m += std::sqrt(dx * dx + dy * dy + dz * dz);
+    for (std::size_t i : options.intruder_objects) {
+      const double d = distance_to_object_m(world.objects[i], s.t_s, centre);
+      if (d < result->min_separation_m) result->min_separation_m = d;
+      if (d < options.safety_radius_m && !result->safety_violated) {
+        result->safety_violated = true;
+        log->add(s.t_s, "safety zone violated object=%zu separation_m=%.2f", i, d);
+      }
+    }
     for (std::size_t i = 0; i < world.objects.size(); ++i) {
       if (!body_intersects(world.objects[i], s.t_s, centre, half_body)) continue;
       result->obstacles[i].hit = true;
@@ -292,7 +305,13 @@ struct FlightLoop {
   bool was_obstacle = false;
   NavPhase last_phase = NavPhase::kIdle;
 
+  int plan_task_index = -1;
+  std::uint32_t plan_runs_seen = 0;
+  ExecutionStatus last_plan_status = ExecutionStatus::kIdle;
+  DecisionSource last_source = DecisionSource::kMission;
+
   bool run_tick(int tick);  // false when the flight has ended
+  void record_planner(double t);
   void score_flag(double t, bool flag, const NearestObject& nearest, const ExpansionResult& r);
 };
 
@@ -313,6 +332,30 @@ void FlightLoop::score_flag(double t, bool flag, const NearestObject& nearest, c
     if (!was_obstacle) log.add(t, "false_alarm (no object in the ROI within %.1f m)", options.detection_range_m);
   }
   was_obstacle = flag;
+}
+
+// The plan task's run time (host timer) whenever it ran, the tree's use,
+// and the planner's and the decision's changes in the event log.
+void FlightLoop::record_planner(double t) {
+  const Decision& d = app.last_decision();
+  if (d.source != last_source) {
+    log.add(t, "decision %s", to_string(d.source));
+    last_source = d.source;
+  }
+  if (plan_task_index < 0 || app.planner() == nullptr) return;
+  const fw::TaskStats& stats = app.scheduler().task_stats(std::size_t(plan_task_index));
+  if (stats.runs == plan_runs_seen) return;
+  plan_runs_seen = stats.runs;
+  result->plan_times_ms.push_back(static_cast<double>(stats.last_time_us) * 1e-3);
+  const ExecutionOutput& out = app.plan_output();
+  result->max_tree_nodes_used = std::max(result->max_tree_nodes_used, out.last_expand.nodes_used);
+  if (out.status != last_plan_status &&
+      (out.status == ExecutionStatus::kPlanned || out.status == ExecutionStatus::kCommitted ||
+       out.status == ExecutionStatus::kReplanned || out.status == ExecutionStatus::kReactive ||
+       out.status == ExecutionStatus::kNoPath))
+    log.add(t, "planner %s obstacles=%zu nodes=%d", to_string(out.status), app.plan_obstacles().size(),
+            out.last_expand.nodes_used);
+  last_plan_status = out.status;
 }
 
 bool FlightLoop::run_tick(int tick) {
@@ -345,7 +388,8 @@ bool FlightLoop::run_tick(int tick) {
     log.add(t, "%s", scenario.kind == ScenarioKind::kHover ? "hover held" : "goal reached");
     return false;
   }
-  if (fly_period(world, half_body, timing, &model, result, &log)) {
+  record_planner(t);
+  if (fly_period(world, half_body, timing, options, &model, result, &log)) {
     result->end = FlightEnd::kCollision;
     return false;
   }
@@ -406,11 +450,14 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
   hal::sim::SimCamera camera(frames, schedule_clock);
   FlightSink sink;
   fw::DetectionApp app(schedule_clock, task_timer);
-  const fw::AppConfig config = flight_app_config(scenario, options.app);
+  fw::AppConfig config = flight_app_config(scenario, options.app);
+  if (options.keep_motion) config.motion_enabled = options.app.motion_enabled;
   if (!app.init(config, &camera, &autopilot, &sink)) {
     *error = std::string("start-up failed: ") + app.error();
     return false;
   }
+  TruthObstacleSource truth(world, options.intruder_objects);
+  if (options.truth_tracks) app.set_obstacle_source(&truth);
   if (!load_mission(scenario, &app)) {
     *error = "the app refused the mission";
     return false;
@@ -422,12 +469,18 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
                            options.vehicle.body_height_m / 2.0};
   FlightLoop loop{scenario, options, world, renderer, model, frames, schedule_clock, sink, app, log, result,
                   tick_timing(scenario, options), half_body, world.seed};
+  for (std::size_t i = 0; i < app.scheduler().task_count(); ++i)
+    if (std::string(app.scheduler().task(i).name) == "plan") loop.plan_task_index = int(i);
   for (int tick = 0; tick < loop.timing.max_ticks; ++tick)
     if (!loop.run_tick(tick)) break;
   frames.finish();
   result->success = result->end == FlightEnd::kGoalReached || result->end == FlightEnd::kHoverHeld;
   result->app_counters = app.counters();
   result->nav_counters = app.navigator().counters();
+  if (app.planner() != nullptr) {
+    result->planner_counters = app.planner()->counters();
+    result->tree_node_capacity = cap::kMaxTreeNodes;
+  }
   collect_task_times(app.scheduler(), result);
   return true;
 }

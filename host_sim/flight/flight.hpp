@@ -39,6 +39,16 @@ struct FlightOptions {
   double detection_range_m = 8.0;    // attribution of flags to objects (see above)
   bool keep_samples = true;          // trajectory (one sample per tick)
   std::FILE* event_log = nullptr;    // events as they happen (also kept in FlightResult::events)
+  // Encounters (docs/closed-loop.md): the world objects whose safety zone
+  // is measured (the intruders; empty: none), its radius from the object's
+  // surface to the vehicle's centre (SafetyConfig: vehicle radius + margin),
+  // and --truth-tracks: the planner's moving obstacles from these objects'
+  // true states instead of the interim track adapter.
+  std::vector<std::size_t> intruder_objects;
+  double safety_radius_m = 0.8;
+  bool truth_tracks = false;
+  // Keep app.motion_enabled (flight_app_config turns the motion tasks off).
+  bool keep_motion = false;
 };
 
 enum class FlightEnd : std::uint8_t { kGoalReached, kHoverHeld, kCollision, kTimeout };
@@ -90,6 +100,17 @@ struct FlightResult {
     fw::TaskStats stats{};
   };
   std::vector<TaskTimes> tasks;
+  // Encounters: the least distance from an intruder's surface to the
+  // vehicle's centre over every model step, whether it was below
+  // FlightOptions::safety_radius_m, the flown length, the plan task's run
+  // times (host timer, ms), the tree's largest use and the planner's counters.
+  double min_separation_m = 1e9;
+  bool safety_violated = false;
+  double path_length_m = 0.0;
+  std::vector<double> plan_times_ms;
+  int max_tree_nodes_used = 0;
+  int tree_node_capacity = 0;
+  ExecutionCounters planner_counters{};
   double render_wall_s = 0.0;  // the simulator's share of the wall time
   double app_wall_s = 0.0;     // the firmware's share
 };

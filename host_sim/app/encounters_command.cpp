@@ -1,0 +1,273 @@
+// See encounters_command.hpp.
+#include "host_sim/app/encounters_command.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "host_sim/flight/flight_plot.hpp"
+#include "host_sim/scoring/quantile.hpp"
+
+namespace loom::host {
+namespace {
+
+double straight_length_m(const Scenario& s) {
+  const NedPoint& g = s.waypoints_ned.back();
+  const double dx = g.x_m - s.start_ned.x_m, dy = g.y_m - s.start_ned.y_m, dz = g.z_m - s.start_ned.z_m;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+EncounterRun reduce(const Scenario& s, const FlightResult& r, bool keep_samples) {
+  EncounterRun run;
+  run.ok = true;
+  run.end = r.end;
+  run.safety_violated = r.safety_violated;
+  run.success = r.end == FlightEnd::kGoalReached && !r.safety_violated;
+  run.min_separation_m = r.min_separation_m;
+  run.path_overhead = r.path_length_m / straight_length_m(s) - 1.0;
+  run.plans = r.planner_counters.plans;
+  run.replans = r.planner_counters.replans;
+  run.commits = r.planner_counters.commits;
+  run.reactive_actions = r.planner_counters.reactive_actions;
+  run.max_tree_nodes_used = r.max_tree_nodes_used;
+  run.tree_node_capacity = r.tree_node_capacity;
+  for (const FlightResult::TaskTimes& t : r.tasks)
+    if (std::string(t.name) == "plan") run.plan_overruns = t.stats.overruns;
+  run.plan_times_ms = r.plan_times_ms;
+  if (keep_samples) run.samples = r.samples;
+  return run;
+}
+
+struct Settings {
+  int n = 0;
+  std::uint32_t seed = 1;
+  std::string out_dir;
+  bool truth_tracks = false;
+  int jobs = 2;
+  std::string textures_dir;
+};
+
+bool read_settings(const CliArgs& args, const char* default_data_dir, Settings* s) {
+  const double n = args.get_double("--n", 0);
+  const double seed = args.get_double("--seed", 1);
+  s->out_dir = args.get("--out", "");
+  if (s->out_dir.empty() || !(n >= 1 && n <= 100000) || !(seed >= 0 && seed < 4294967296.0)) {
+    std::fprintf(stderr, "loom_sim encounters: --n N (1..100000) --seed S --out OUT [--truth-tracks] [--jobs J]\n");
+    return false;
+  }
+  s->n = static_cast<int>(n);
+  s->seed = static_cast<std::uint32_t>(seed);
+  s->truth_tracks = args.has("--truth-tracks");
+  s->jobs = std::max(1, static_cast<int>(args.get_double("--jobs", 2)));
+  const std::string data_dir = args.get("--data", default_data_dir);
+  s->textures_dir = data_dir.empty() ? "" : data_dir + "/textures";
+  struct stat st {};
+  if (!s->textures_dir.empty() && ::stat(s->textures_dir.c_str(), &st) != 0) {
+    std::printf("textures: %s not found, procedural textures instead\n", s->textures_dir.c_str());
+    s->textures_dir.clear();
+  }
+  return true;
+}
+
+void write_csv(const Settings& settings, const std::vector<EncounterRecord>& records) {
+  const std::string path = settings.out_dir + "/encounters.csv";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) {
+    std::fprintf(stderr, "loom_sim encounters: cannot write %s\n", path.c_str());
+    return;
+  }
+  std::fprintf(f, "index,geometry,intruders,static_obstacle,policy,end,success,safety_violated,min_separation_m,"
+                  "path_overhead,plans,replans,commits,reactive_actions,max_tree_nodes,plan_overruns\n");
+  for (const EncounterRecord& rec : records)
+    for (int p = 0; p < kEncounterPolicyCount; ++p) {
+      const EncounterRun& r = rec.runs[p];
+      std::fprintf(f, "%d,%s,%d,%d,%s,%s,%d,%d,%.3f,%.4f,%d,%d,%d,%d,%d,%u\n", rec.encounter.index,
+                   to_string(rec.encounter.geometry), rec.encounter.intruders, rec.encounter.static_obstacle ? 1 : 0,
+                   to_string(kEncounterPolicies[p]), r.ok ? to_string(r.end) : "error", r.success ? 1 : 0,
+                   r.safety_violated ? 1 : 0, r.min_separation_m, r.path_overhead, r.plans, r.replans, r.commits,
+                   r.reactive_actions, r.max_tree_nodes_used, r.plan_overruns);
+    }
+  std::fclose(f);
+}
+
+void write_plots(const Settings& settings, const EncounterRecord& rec) {
+  PlotInput in;
+  in.title = rec.encounter.scenario.name + " (four policies)";
+  in.obstacles = rec.encounter.scenario.world.objects;
+  in.waypoints_ned.push_back(rec.encounter.scenario.start_ned);
+  for (const NedPoint& w : rec.encounter.scenario.waypoints_ned) in.waypoints_ned.push_back(w);
+  for (int p = 0; p < kEncounterPolicyCount; ++p) {
+    PlotTrajectory t;
+    t.label = to_string(kEncounterPolicies[p]);
+    t.colour_index = p;
+    for (const FlightSample& s : rec.runs[p].samples)
+      t.samples.push_back(TrajectorySample{s.t_s, s.position_ned_m[0], s.position_ned_m[1], s.position_ned_m[2]});
+    in.trajectories.push_back(std::move(t));
+  }
+  std::string error;
+  if (!write_flight_plots(settings.out_dir, "encounter0_", in, &error))
+    std::fprintf(stderr, "loom_sim encounters: %s\n", error.c_str());
+}
+
+double fraction(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
+
+}  // namespace
+
+FlightOptions encounter_flight_options(const Encounter& e, DecisionPolicy policy, bool truth_tracks,
+                                       const std::string& textures_dir) {
+  FlightOptions o;
+  o.textures_dir = textures_dir;
+  o.intruder_objects = e.intruder_objects;
+  o.truth_tracks = truth_tracks;
+  fw::AppConfig& a = o.app;
+  a.decision_policy = policy;
+  const bool planner = fw::DetectionApp::uses_planner(policy);
+  // The whole pipeline: the planner's moving obstacles come from the
+  // motion detector and the tracker (the interim adapter), so those tasks run.
+  o.keep_motion = planner && !truth_tracks;
+  a.motion_enabled = o.keep_motion;
+  // The mission flies at altitude: the navigator's height limits around it.
+  a.navigator.min_altitude_m = 1.0f;
+  a.navigator.max_altitude_m = 15.0f;
+  // The planner's model of the truth vehicle (quadrotor_model.hpp: 12 deg of
+  // tilt, ~2 m/s^2 and ~3.6 m/s; 0.7 m/s vertical through a 0.71 s lag).
+  fw::PlanningConfig& p = a.planning;
+  p.limits.velocity_time_constant_s = 0.5f;
+  p.limits.max_accel_mps2 = 2.0f;
+  p.limits.max_horizontal_speed_mps = 3.5f;
+  p.limits.max_climb_rate_mps = 0.7f;
+  p.limits.max_descent_rate_mps = 0.7f;
+  p.rrt.cruise_speed_mps = static_cast<float>(e.scenario.cruise_speed_mps);
+  p.airspace.min_altitude_m = 1.5f;
+  p.airspace.max_altitude_m = 15.0f;
+  p.airspace.north_min_m = -20.0f;
+  p.airspace.north_max_m = 80.0f;
+  p.airspace.east_min_m = -40.0f;
+  p.airspace.east_max_m = 40.0f;
+  const QuadrotorParams body;
+  p.safety.vehicle_radius_m = 0.5f * std::max(body.body_width_m, body.body_length_m);
+  o.safety_radius_m = p.safety.vehicle_radius_m + p.safety.margin_m;
+  return o;
+}
+
+EncounterRecord fly_encounter(const EncounterSpec& spec, std::uint32_t seed, int index, bool truth_tracks,
+                              const std::string& textures_dir, bool keep_samples) {
+  EncounterRecord rec;
+  rec.encounter = make_encounter(spec, seed, index);
+  for (int p = 0; p < kEncounterPolicyCount; ++p) {
+    FlightOptions o = encounter_flight_options(rec.encounter, kEncounterPolicies[p], truth_tracks, textures_dir);
+    o.keep_samples = keep_samples;
+    FlightResult r;
+    std::string error;
+    if (!fly_scenario(rec.encounter.scenario, o, &r, &error)) {
+      rec.runs[p].error = error;
+      continue;
+    }
+    rec.runs[p] = reduce(rec.encounter.scenario, r, keep_samples);
+  }
+  return rec;
+}
+
+int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
+  Settings settings;
+  if (!read_settings(args, default_data_dir, &settings)) return 2;
+  ::mkdir(settings.out_dir.c_str(), 0755);
+  const EncounterSpec spec;
+  std::vector<EncounterRecord> records(std::size_t(settings.n));
+  std::atomic<int> next{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    for (int i = next.fetch_add(1); i < settings.n; i = next.fetch_add(1))
+      records[std::size_t(i)] = fly_encounter(spec, settings.seed, i, settings.truth_tracks, settings.textures_dir, i == 0);
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < settings.jobs; ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // Tallies per geometry and policy.
+  int flown[kEncounterGeometryCount + 1][kEncounterPolicyCount] = {};
+  int ok[kEncounterGeometryCount + 1][kEncounterPolicyCount] = {};
+  std::vector<double> separation[kEncounterPolicyCount], overhead[kEncounterPolicyCount], plan_ms;
+  long plans[kEncounterPolicyCount] = {}, replans[kEncounterPolicyCount] = {}, reactive[kEncounterPolicyCount] = {};
+  long overruns = 0, plan_runs = 0;
+  int max_nodes = 0, node_capacity = 0, errors = 0;
+  for (const EncounterRecord& rec : records) {
+    const int g = static_cast<int>(rec.encounter.geometry);
+    for (int p = 0; p < kEncounterPolicyCount; ++p) {
+      const EncounterRun& r = rec.runs[p];
+      if (!r.ok) {
+        ++errors;
+        continue;
+      }
+      ++flown[g][p];
+      ++flown[kEncounterGeometryCount][p];
+      if (r.success) {
+        ++ok[g][p];
+        ++ok[kEncounterGeometryCount][p];
+      }
+      separation[p].push_back(r.min_separation_m);
+      if (r.end == FlightEnd::kGoalReached) overhead[p].push_back(r.path_overhead);
+      plans[p] += r.plans;
+      replans[p] += r.replans;
+      reactive[p] += r.reactive_actions;
+      if (kEncounterPolicies[p] == DecisionPolicy::kFull) {
+        plan_ms.insert(plan_ms.end(), r.plan_times_ms.begin(), r.plan_times_ms.end());
+        overruns += r.plan_overruns;
+        plan_runs += static_cast<long>(r.plan_times_ms.size());
+        max_nodes = std::max(max_nodes, r.max_tree_nodes_used);
+        node_capacity = std::max(node_capacity, r.tree_node_capacity);
+      }
+    }
+  }
+  write_csv(settings, records);
+  if (!records.empty()) write_plots(settings, records.front());
+
+  std::printf("encounters: %d, seed %u, %s, %d jobs, wall %.1f s, %d flights refused\n", settings.n, settings.seed,
+              settings.truth_tracks ? "planner obstacles from truth (--truth-tracks)"
+                                    : "whole pipeline (interim track adapter)",
+              settings.jobs, wall_s, errors);
+  std::printf("\nsuccess (goal in time, no collision, safety zone %.2f m kept against the true intruders)\n",
+              encounter_flight_options(records.front().encounter, DecisionPolicy::kFull, false, "").safety_radius_m);
+  std::printf("%-18s %6s", "geometry", "flown");
+  for (DecisionPolicy p : kEncounterPolicies) std::printf(" %15s", to_string(p));
+  std::printf("\n");
+  for (int g = 0; g <= kEncounterGeometryCount; ++g) {
+    const char* name = g < kEncounterGeometryCount ? to_string(static_cast<EncounterGeometry>(g)) : "all";
+    std::printf("%-18s %6d", name, flown[g][0]);
+    for (int p = 0; p < kEncounterPolicyCount; ++p) std::printf(" %15.3f", fraction(ok[g][p], flown[g][p]));
+    std::printf("\n");
+  }
+  std::printf("\n%-16s %12s %12s %12s %12s %10s %10s %10s\n", "policy", "min_sep_p5_m", "min_sep_p50_m",
+              "overhead_p50", "overhead_p90", "plans", "replans", "reactive");
+  for (int p = 0; p < kEncounterPolicyCount; ++p) {
+    const bool any = !separation[p].empty();
+    const bool any_overhead = !overhead[p].empty();
+    std::printf("%-16s %12.2f %12.2f %12.3f %12.3f %10ld %10ld %10ld\n", to_string(kEncounterPolicies[p]),
+                any ? quantile_of(separation[p], 0.05) : 0.0, any ? quantile_of(separation[p], 0.5) : 0.0,
+                any_overhead ? quantile_of(overhead[p], 0.5) : 0.0, any_overhead ? quantile_of(overhead[p], 0.9) : 0.0,
+                plans[p], replans[p], reactive[p]);
+  }
+  const double p50 = plan_ms.empty() ? 0.0 : quantile_of(plan_ms, 0.5);
+  const double p99 = plan_ms.empty() ? 0.0 : quantile_of(plan_ms, 0.99);
+  const double pmax = plan_ms.empty() ? 0.0 : quantile_of(plan_ms, 1.0);
+  std::printf("\nplan task (full decision, host timer): %ld runs, p50 %.3f ms, p99 %.3f ms, max %.3f ms, "
+              "%ld overruns of its %lld us budget; tree nodes used at most %d of %d\n",
+              plan_runs, p50, p99, pmax, overruns, static_cast<long long>(fw::task_row(fw::TaskId::kPlan).budget_us),
+              max_nodes, node_capacity);
+  std::printf("files: %s/encounters.csv, %s/encounter0_top.svg, %s/encounter0_side.svg\n", settings.out_dir.c_str(),
+              settings.out_dir.c_str(), settings.out_dir.c_str());
+  const int all = kEncounterGeometryCount;
+  std::printf("encounters=%d success=%.3f straight=%.3f reactive_only=%.3f free_zone_only=%.3f plan_p50_ms=%.3f "
+              "plan_p99_ms=%.3f\n",
+              settings.n, fraction(ok[all][3], flown[all][3]), fraction(ok[all][0], flown[all][0]),
+              fraction(ok[all][1], flown[all][1]), fraction(ok[all][2], flown[all][2]), p50, p99);
+  return 0;
+}
+
+}  // namespace loom::host

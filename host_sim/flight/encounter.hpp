@@ -1,0 +1,82 @@
+// Encounters with moving intruders (docs/closed-loop.md, "Encounters"): the
+// vehicle flies a straight mission north while one to three drone-sized
+// intruders fly straight lines that meet its path, with or without a
+// static obstacle standing in the path. The geometry is the primary
+// intruder's course relative to the vehicle's:
+//   head-on (180 deg), crossing at 45 / 90 / 135 deg (from either side),
+//   overtaking (the vehicle overtakes a slower intruder ahead on its path),
+//   converging from above / below (head-on in the horizontal, descending /
+//   climbing onto the path).
+// Each intruder is placed so that, flying on, it would be at the conflict
+// point (the vehicle's position at the conflict time if it flew the
+// mission at cruise speed) within a small miss distance at that time.
+// Intruders are SceneObjects with a constant velocity (world_scene.hpp):
+// the closed-loop renderer draws them where they are at each frame's time
+// and the flight checks the body and the safety zone against them.
+// Everything is drawn from SeededRandom(mix_seed(seed, index)).
+// Host tool (std::vector).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "firmware/planning_obstacles.hpp"
+#include "host_sim/flight/scenario.hpp"
+
+namespace loom::host {
+
+enum class EncounterGeometry : std::uint8_t {
+  kHeadOn,
+  kCrossing45,
+  kCrossing90,
+  kCrossing135,
+  kOvertaking,
+  kConvergingAbove,
+  kConvergingBelow,
+};
+inline constexpr int kEncounterGeometryCount = 7;
+const char* to_string(EncounterGeometry g);
+
+struct EncounterSpec {
+  double altitude_m = 6.0;       // the mission's height above the ground
+  double mission_length_m = 32.0;
+  double cruise_speed_mps = 2.5;  // below the truth vehicle's ~3.6 m/s at 12 deg of tilt
+  double min_intruder_speed_mps = 1.0;
+  double max_intruder_speed_mps = 5.0;
+  double min_conflict_time_s = 5.0;  // from the start, on the straight mission
+  double max_conflict_time_s = 9.0;
+  double max_miss_distance_m = 0.3;  // the intruder's offset from the conflict point then
+  int max_intruders = 3;
+  double static_obstacle_share = 0.5;
+  double fps_hz = 15.0;  // the campaign's camera rate (campaign.cpp)
+  int width_px = 320;
+  int height_px = 240;
+};
+
+struct Encounter {
+  int index = 0;
+  EncounterGeometry geometry = EncounterGeometry::kHeadOn;
+  int intruders = 1;
+  bool static_obstacle = false;
+  Scenario scenario;
+  std::vector<std::size_t> intruder_objects;  // indices into scenario.world.objects
+};
+
+// Encounter `index` of the set drawn from `seed` (deterministic).
+Encounter make_encounter(const EncounterSpec& spec, std::uint32_t seed, int index);
+
+// The planner's obstacles from the true intruder states (--truth-tracks):
+// a sphere around each intruder's box, its velocity, small fixed standard
+// deviations (a good tracker's, not zero: the planner's margin stays).
+class TruthObstacleSource final : public fw::PlanningObstacleSource {
+ public:
+  TruthObstacleSource(const World& world, std::vector<std::size_t> objects)
+      : world_(world), objects_(std::move(objects)) {}
+  std::size_t fill(double t_s, const hal::VehicleState& state, PredictedObstacle* out, std::size_t capacity) override;
+
+ private:
+  const World& world_;
+  std::vector<std::size_t> objects_;
+};
+
+}  // namespace loom::host
