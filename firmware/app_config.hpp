@@ -27,10 +27,11 @@ struct PlanningConfig {
   SafetyConfig safety{};
   Airspace airspace{};
   PlanningObstacleConfig obstacles{};
-  // One edge simulation with its constraint check on the target, with
-  // TreeExpand's bookkeeping (us); measured on the host at ~6 us
-  // (docs/timing-budget.md), taken 4x for a Cortex-A class target.
-  float edge_cost_us = 25.0f;
+  // One edge simulation with its constraint check and TreeExpand's
+  // bookkeeping (us). Measured on the 2-core development host at 30-39 us
+  // (tests/unit/firmware/test_plan_task.cpp prints it; docs/timing-budget.md);
+  // a target measures its own and sets it here.
+  float edge_cost_us = 40.0f;
   // The share of the plan task's budget TreeExpand may spend (the rest:
   // line 2's prediction, the check of line 11, the adapters).
   float tree_budget_fraction = 0.8f;
