@@ -122,3 +122,91 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
   CHECK(growth <= 64 * 1024);
   CHECK(app->pools().refused_total() == 0);
 }
+
+namespace {
+
+// A head-on intruder that comes round again every 8 s, so that the planner
+// plans, checks, commits and reacts over and over during the measurement.
+class LoopingIntruder final : public loom::fw::PlanningObstacleSource {
+ public:
+  std::size_t fill(double t_s, const loom::hal::VehicleState&, loom::PredictedObstacle* out,
+                   std::size_t capacity) override {
+    if (capacity < 2) return 0;
+    const double phase_s = t_s - 8.0 * static_cast<int>(t_s / 8.0);
+    out[0] = loom::PredictedObstacle{};
+    out[0].position = loom::NedPoint{static_cast<float>(25.0 - 3.5 * phase_s), 0.2f, -6.0f};
+    out[0].velocity = loom::NedVelocity{-3.5f, 0.0f, 0.0f};
+    out[0].radius_m = 0.4f;
+    out[1] = out[0];  // a crossing one
+    out[1].position = loom::NedPoint{12.0f, static_cast<float>(-14.0 + 2.0 * phase_s), -6.0f};
+    out[1].velocity = loom::NedVelocity{0.0f, 2.0f, 0.0f};
+    return 2;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("after seal, the plan task's execution loop (TreeExpand, checks, commits, reactions) makes no heap allocation") {
+  if (!loom::test::heap_hooks_active()) {
+    MESSAGE("skipped: sanitizer build owns malloc, so heap calls cannot be counted here");
+    return;
+  }
+  const int w = 320, h = 240;
+  loom::host::ApproachSpec spec;
+  spec.width_px = w;
+  spec.height_px = h;
+  spec.textures_dir = std::string(LOOM_DATA_DIR) + "/textures";
+  loom::host::ApproachScene scene;
+  REQUIRE(scene.init(spec, nullptr));
+  loom::test::MemoryCamera camera(w, h, spec.fps);
+  for (int i = 0; i < scene.frame_count(); i += 4) {
+    std::vector<std::uint8_t> pixels(std::size_t(w) * h);
+    REQUIRE(scene.render(i, loom::MutableGreyImage{pixels.data(), w, h, w}, nullptr));
+    camera.add_frame(std::move(pixels));
+  }
+  loom::hal::sim::RecordingAutopilot autopilot;
+  loom::hal::VehicleState state;
+  state.valid = true;
+  state.position_ned_m[2] = -6.0f;
+  state.velocity_ned_mps[0] = 2.5f;
+  autopilot.set_state(state);
+  loom::hal::SteppedClock clock;
+  CountingObserver observer;
+  CountingSink sink;
+  LoopingIntruder intruders;
+  auto app = std::make_unique<loom::fw::DetectionApp>(clock, clock);
+  loom::fw::AppConfig config;
+  config.width_px = w;
+  config.height_px = h;
+  config.camera_rate_hz = spec.fps;
+  config.navigation_enabled = true;
+  config.decision_policy = loom::DecisionPolicy::kFull;
+  config.navigator.max_altitude_m = 15.0f;
+  config.planning.rrt.cruise_speed_mps = 2.5f;
+  config.tick_budget_us = 3600LL * 1000000LL;
+  REQUIRE(app->init(config, &camera, &autopilot, &sink, &observer));
+  app->set_obstacle_source(&intruders);
+  const loom::NedPoint start{0.0f, 0.0f, -6.0f}, goal{40.0f, 0.0f, -6.0f};
+  REQUIRE(app->load_path(start, &goal, 1));
+  REQUIRE(app->planning_active());
+  CHECK(app->pools().sealed());
+
+  const auto period_us = static_cast<std::int64_t>(1e6 / spec.fps);
+  for (int i = 0; i < 20; ++i) {
+    app->tick();
+    clock.advance_us(period_us);
+  }
+  loom::test::reset_heap_counts();
+  const int measured_frames = 300;  // 10 s: every phase of the intruder's loop
+  for (int i = 0; i < measured_frames; ++i) {
+    app->tick();
+    clock.advance_us(period_us);
+  }
+  const loom::test::HeapCounts counts = loom::test::heap_counts();
+  const loom::ExecutionCounters& c = app->planner()->counters();
+  MESSAGE("planner over " << measured_frames << " frames: " << c.plans << " plans, " << c.commits << " commits, "
+                          << c.reactive_actions << " reactive steps; project heap calls " << counts.project_calls);
+  CHECK(c.plans >= 2);  // the planner did work while counted
+  CHECK(counts.project_calls == 0);
+  CHECK(app->pools().refused_total() == 0);
+}
