@@ -162,6 +162,8 @@ EncounterRecord fly_encounter(const EncounterSpec& spec, std::uint32_t seed, int
   for (int p = 0; p < kEncounterPolicyCount; ++p) {
     FlightOptions o = encounter_flight_options(rec.encounter, kEncounterPolicies[p], truth_tracks, textures_dir);
     o.keep_samples = keep_samples;
+    // The plotted encounter's full-decision app shows its memory map (the planner's region).
+    if (keep_samples && kEncounterPolicies[p] == DecisionPolicy::kFull) o.memory_map_out = stdout;
     FlightResult r;
     std::string error;
     if (!fly_scenario(rec.encounter.scenario, o, &r, &error)) {
@@ -190,9 +192,11 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   for (std::thread& t : threads) t.join();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // Tallies per geometry and policy.
-  int flown[kEncounterGeometryCount + 1][kEncounterPolicyCount] = {};
-  int ok[kEncounterGeometryCount + 1][kEncounterPolicyCount] = {};
+  // Tallies per geometry and policy; then rows by static obstacle (without,
+  // with) and by intruder count (1, 2, 3); "all" last.
+  constexpr int kStaticRow = kEncounterGeometryCount, kCountRow = kStaticRow + 2, kAllRow = kCountRow + 3;
+  int flown[kAllRow + 1][kEncounterPolicyCount] = {};
+  int ok[kAllRow + 1][kEncounterPolicyCount] = {};
   std::vector<double> separation[kEncounterPolicyCount], overhead[kEncounterPolicyCount], plan_ms;
   long plans[kEncounterPolicyCount] = {}, replans[kEncounterPolicyCount] = {}, reactive[kEncounterPolicyCount] = {};
   long overruns = 0, plan_runs = 0;
@@ -205,11 +209,11 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
         ++errors;
         continue;
       }
-      ++flown[g][p];
-      ++flown[kEncounterGeometryCount][p];
-      if (r.success) {
-        ++ok[g][p];
-        ++ok[kEncounterGeometryCount][p];
+      const int rows[] = {g, kStaticRow + (rec.encounter.static_obstacle ? 1 : 0),
+                          kCountRow + std::clamp(rec.encounter.intruders, 1, 3) - 1, kAllRow};
+      for (int row : rows) {
+        ++flown[row][p];
+        if (r.success) ++ok[row][p];
       }
       separation[p].push_back(r.min_separation_m);
       if (r.end == FlightEnd::kGoalReached) overhead[p].push_back(r.path_overhead);
@@ -234,17 +238,20 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
               settings.jobs, wall_s, errors);
   std::printf("\nsuccess (goal in time, no collision, safety zone %.2f m kept against the true intruders)\n",
               encounter_flight_options(records.front().encounter, DecisionPolicy::kFull, false, "").safety_radius_m);
-  std::printf("%-18s %6s", "geometry", "flown");
+  std::printf("%-18s %6s", "encounters", "flown");
   for (DecisionPolicy p : kEncounterPolicies) std::printf(" %15s", to_string(p));
   std::printf("\n");
-  for (int g = 0; g <= kEncounterGeometryCount; ++g) {
-    const char* name = g < kEncounterGeometryCount ? to_string(static_cast<EncounterGeometry>(g)) : "all";
+  const char* const kExtraRows[] = {"no_static_obstacle", "static_obstacle", "1_intruder", "2_intruders",
+                                    "3_intruders", "all"};
+  for (int g = 0; g <= kAllRow; ++g) {
+    const char* name = g < kEncounterGeometryCount ? to_string(static_cast<EncounterGeometry>(g))
+                                                   : kExtraRows[g - kEncounterGeometryCount];
     std::printf("%-18s %6d", name, flown[g][0]);
     for (int p = 0; p < kEncounterPolicyCount; ++p) std::printf(" %15.3f", fraction(ok[g][p], flown[g][p]));
     std::printf("\n");
   }
   std::printf("\n%-16s %12s %12s %12s %12s %10s %10s %10s\n", "policy", "min_sep_p5_m", "min_sep_p50_m",
-              "overhead_p50", "overhead_p90", "plans", "replans", "reactive");
+              "overhead_p50", "overhead_p90", "plans", "replans", "react_steps");
   for (int p = 0; p < kEncounterPolicyCount; ++p) {
     const bool any = !separation[p].empty();
     const bool any_overhead = !overhead[p].empty();
@@ -262,7 +269,7 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
               max_nodes, node_capacity);
   std::printf("files: %s/encounters.csv, %s/encounter0_top.svg, %s/encounter0_side.svg\n", settings.out_dir.c_str(),
               settings.out_dir.c_str(), settings.out_dir.c_str());
-  const int all = kEncounterGeometryCount;
+  const int all = kAllRow;
   std::printf("encounters=%d success=%.3f straight=%.3f reactive_only=%.3f free_zone_only=%.3f plan_p50_ms=%.3f "
               "plan_p99_ms=%.3f\n",
               settings.n, fraction(ok[all][3], flown[all][3]), fraction(ok[all][0], flown[all][0]),

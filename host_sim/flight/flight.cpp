@@ -456,6 +456,7 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
     *error = std::string("start-up failed: ") + app.error();
     return false;
   }
+  if (options.memory_map_out != nullptr) app.print_memory_map(options.memory_map_out);
   TruthObstacleSource truth(world, options.intruder_objects);
   if (options.truth_tracks) app.set_obstacle_source(&truth);
   if (!load_mission(scenario, &app)) {

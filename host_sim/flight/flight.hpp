@@ -49,6 +49,8 @@ struct FlightOptions {
   bool truth_tracks = false;
   // Keep app.motion_enabled (flight_app_config turns the motion tasks off).
   bool keep_motion = false;
+  // Where to print the app's memory map after start-up (null: nowhere).
+  std::FILE* memory_map_out = nullptr;
 };
 
 enum class FlightEnd : std::uint8_t { kGoalReached, kHoverHeld, kCollision, kTimeout };
