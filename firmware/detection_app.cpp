@@ -355,8 +355,7 @@ void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& sta
   const DecisionBranches branches = branches_for(config_.decision_policy);
   // Without the free-zone branch the navigator flies the mission only: it
   // is not shown the detector's results.
-  static const ExpansionResult kNoResult{};
-  in.result = branches.free_zone ? &detector_.last() : &kNoResult;
+  in.result = branches.free_zone ? &detector_.last() : &no_result_;
   in.new_result = branches.free_zone && results_made_ != results_seen_by_decide_;
   results_seen_by_decide_ = results_made_;
   if (stale) ++counters_.stale_hovers;

@@ -171,6 +171,7 @@ class DetectionApp {
   PlanningObstacleSource* obstacle_source_ = nullptr;
   PinholeIntrinsics camera_intrinsics_{};
   Decision last_decision_{};
+  ExpansionResult no_result_{};  // what the navigator sees without the free-zone branch
   std::uint32_t results_made_ = 0;          // detect task runs that produced a result
   std::uint32_t results_seen_by_decide_ = 0;
 
