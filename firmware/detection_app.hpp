@@ -64,7 +64,7 @@ struct AppCounters {
   std::uint32_t setpoints_refused = 0;
   std::uint32_t plan_runs = 0;           // execution-loop steps (plan task)
   std::uint32_t plan_invalid_states = 0; // plan task runs without a usable state (skipped)
-  std::uint32_t decisions[5] = {};       // decide steps per DecisionSource (hover .. mission)
+  std::uint32_t decisions[kDecisionSourceCount] = {};  // decide steps per DecisionSource (hover .. mission)
 };
 
 class DetectionApp {

@@ -29,6 +29,7 @@
 namespace loom {
 
 enum class DecisionSource : std::uint8_t { kHover, kReactive, kReplannedPath, kFreeZone, kMission };
+inline constexpr int kDecisionSourceCount = 5;
 const char* to_string(DecisionSource s);
 
 struct DecisionBranches {
