@@ -134,23 +134,14 @@ FlightOptions encounter_flight_options(const Encounter& e, DecisionPolicy policy
   // The mission flies at altitude: the navigator's height limits around it.
   a.navigator.min_altitude_m = 1.0f;
   a.navigator.max_altitude_m = 15.0f;
-  // The planner's model of the truth vehicle (quadrotor_model.hpp: 12 deg of
-  // tilt, ~2 m/s^2 and ~3.6 m/s; 0.7 m/s vertical through a 0.71 s lag).
   fw::PlanningConfig& p = a.planning;
-  p.limits.velocity_time_constant_s = 0.5f;
-  p.limits.max_accel_mps2 = 2.0f;
-  p.limits.max_horizontal_speed_mps = 3.5f;
-  p.limits.max_climb_rate_mps = 0.7f;
-  p.limits.max_descent_rate_mps = 0.7f;
-  p.rrt.cruise_speed_mps = static_cast<float>(e.scenario.cruise_speed_mps);
+  set_planner_vehicle_model(e.scenario, &p);
   p.airspace.min_altitude_m = 1.5f;
   p.airspace.max_altitude_m = 15.0f;
   p.airspace.north_min_m = -20.0f;
   p.airspace.north_max_m = 80.0f;
   p.airspace.east_min_m = -40.0f;
   p.airspace.east_max_m = 40.0f;
-  const QuadrotorParams body;
-  p.safety.vehicle_radius_m = 0.5f * std::max(body.body_width_m, body.body_length_m);
   o.safety_radius_m = p.safety.vehicle_radius_m + p.safety.margin_m;
   return o;
 }

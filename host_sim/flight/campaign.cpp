@@ -185,6 +185,11 @@ bool read_settings(const CliArgs& args, CampaignSettings* settings) {
   settings->seed = static_cast<std::uint32_t>(seed_value);
   settings->out_dir = out_dir;
   settings->jobs = jobs;
+  const std::string policy = args.get("--policy", "free_zone_only");
+  if (policy != "straight" && policy != "reactive_only" && policy != "free_zone_only" && policy != "full") {
+    std::fprintf(stderr, "loom_sim campaign: --policy takes straight, reactive_only, free_zone_only or full\n");
+    return false;
+  }
   settings->fps_hz = args.get_double("--fps", kCampaignCameraRate_hz);
   if (!(settings->fps_hz >= 5.0 && settings->fps_hz <= 60.0)) {
     std::fprintf(stderr, "loom_sim campaign: --fps needs 5..60\n");
@@ -203,6 +208,12 @@ FlightOptions campaign_flight_options(const CliArgs& args, const std::string& de
     options.textures_dir.clear();
   }
   options.keep_samples = true;
+  // --policy: which branches of the one decision module fly
+  // (algo/planning/decision.hpp); the default is the app's.
+  const std::string policy = args.get("--policy", "");
+  for (DecisionPolicy p : {DecisionPolicy::kStraight, DecisionPolicy::kReactiveOnly, DecisionPolicy::kFreeZoneOnly,
+                           DecisionPolicy::kFull})
+    if (policy == to_string(p)) options.app.decision_policy = p;
   return options;
 }
 
@@ -215,7 +226,12 @@ double fly_all(const CampaignSettings& settings, const FlightOptions& options, s
       FlightRecord& rec = (*records)[std::size_t(i)];
       const std::string text = campaign_flight_text(i, settings.seed, settings.fps_hz);
       if (!parse_scenario(text, settings.seed + std::uint32_t(i), &rec.scenario, &rec.error)) continue;
-      rec.ok = fly_scenario(rec.scenario, options, &rec.result, &rec.error);
+      FlightOptions flight = options;
+      if (fw::DetectionApp::uses_planner(flight.app.decision_policy)) {
+        set_planner_vehicle_model(rec.scenario, &flight.app.planning);
+        set_planner_airspace(rec.scenario, &flight.app.planning);
+      }
+      rec.ok = fly_scenario(rec.scenario, flight, &rec.result, &rec.error);
       if (i >= 12) rec.result.samples.clear();  // keep the trajectories of the plotted flights only
     }
   };

@@ -409,6 +409,36 @@ const char* to_string(FlightEnd end) {
   return "?";
 }
 
+void set_planner_vehicle_model(const Scenario& scenario, fw::PlanningConfig* p) {
+  p->limits.velocity_time_constant_s = 0.5f;
+  p->limits.max_accel_mps2 = 2.0f;
+  p->limits.max_horizontal_speed_mps = 3.5f;
+  p->limits.max_climb_rate_mps = 0.7f;
+  p->limits.max_descent_rate_mps = 0.7f;
+  p->rrt.cruise_speed_mps = static_cast<float>(scenario.cruise_speed_mps);
+  const QuadrotorParams body;
+  p->safety.vehicle_radius_m = 0.5f * static_cast<float>(std::max(body.body_width_m, body.body_length_m));
+}
+
+void set_planner_airspace(const Scenario& scenario, fw::PlanningConfig* p) {
+  const Environment& env = scenario.world.environment;
+  const float body_m = p->safety.vehicle_radius_m + p->safety.margin_m;
+  p->airspace.min_altitude_m = 0.5f;
+  if (env.kind == EnvironmentKind::kIndoor) {
+    p->airspace.max_altitude_m = static_cast<float>(env.ceiling_m) - body_m;
+    p->airspace.north_min_m = static_cast<float>(env.room_min_x_m) + body_m;
+    p->airspace.north_max_m = static_cast<float>(env.room_max_x_m) - body_m;
+    p->airspace.east_min_m = -static_cast<float>(env.room_half_width_m) + body_m;
+    p->airspace.east_max_m = static_cast<float>(env.room_half_width_m) - body_m;
+  } else {
+    p->airspace.max_altitude_m = 10.0f;
+    p->airspace.north_min_m = static_cast<float>(env.room_min_x_m);
+    p->airspace.north_max_m = static_cast<float>(env.room_max_x_m) - body_m;
+    p->airspace.east_min_m = -20.0f;
+    p->airspace.east_max_m = 20.0f;
+  }
+}
+
 fw::AppConfig flight_app_config(const Scenario& scenario, const fw::AppConfig& base) {
   fw::AppConfig config = base;
   config.width_px = scenario.camera.width_px;

@@ -53,6 +53,14 @@ struct FlightOptions {
   std::FILE* memory_map_out = nullptr;
 };
 
+// The planner's model of the simulated vehicle (quadrotor_model.hpp: 12 deg
+// of tilt, ~2 m/s^2 and ~3.6 m/s; 0.7 m/s vertical through a 0.71 s lag),
+// the scenario's cruise speed and the body's radius for the safety zone.
+void set_planner_vehicle_model(const Scenario& scenario, fw::PlanningConfig* planning);
+// The scenario's world as the planner's airspace: indoors the room less a
+// body's margin (floor to ceiling, wall to wall), outdoors the ground to 10 m.
+void set_planner_airspace(const Scenario& scenario, fw::PlanningConfig* planning);
+
 enum class FlightEnd : std::uint8_t { kGoalReached, kHoverHeld, kCollision, kTimeout };
 const char* to_string(FlightEnd end);
 
