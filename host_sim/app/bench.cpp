@@ -9,7 +9,6 @@
 #include "firmware/heap_tuning.hpp"
 #include "host_sim/app/bench_pipeline.hpp"
 #include "hal/sim/host_clock.hpp"
-#include "host_sim/render/approach_scene.hpp"
 #include "host_sim/scoring/sequence_eval.hpp"
 
 namespace loom::host {
@@ -66,23 +65,7 @@ Timing time_on_frames(const std::vector<std::vector<std::uint8_t>>& frames, int 
 }
 
 bool render_frames(const BenchOptions& o, int w, int h, std::vector<std::vector<std::uint8_t>>* frames) {
-  ApproachSpec spec;
-  spec.width_px = w;
-  spec.height_px = h;
-  spec.fps = o.frame_rate_hz;
-  spec.textures_dir = o.data_dir.empty() ? "" : o.data_dir + "/textures";
-  ApproachScene scene;
-  std::string error;
-  if (!scene.init(spec, &error)) {
-    std::fprintf(stderr, "bench: %s\n", error.c_str());
-    return false;
-  }
-  const int n = std::min(o.synthetic_frames, scene.frame_count());
-  for (int i = 0; i < n; ++i) {
-    frames->emplace_back(std::size_t(w) * std::size_t(h));
-    if (!scene.render(i, MutableGreyImage{frames->back().data(), w, h, w}, nullptr)) return false;
-  }
-  return true;
+  return render_bench_approach(o.data_dir, w, h, o.frame_rate_hz, o.synthetic_frames, frames);
 }
 
 void print_row(const char* size, const char* mode, const Timing& t) {

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -68,23 +69,14 @@ class TempRecording {
 };
 
 bool make_rendered_set(const PipelineBenchOptions& o, TempRecording* rec) {
-  ApproachSpec spec;
-  spec.width_px = kBenchWidth_px;
-  spec.height_px = kBenchHeight_px;
-  spec.fps = o.frame_rate_hz;
-  spec.textures_dir = o.data_dir.empty() ? "" : o.data_dir + "/textures";
-  ApproachScene scene;
-  std::string error;
-  if (!scene.init(spec, &error)) {
-    std::fprintf(stderr, "bench: %s\n", error.c_str());
+  std::vector<std::vector<std::uint8_t>> frames;
+  if (!render_bench_approach(o.data_dir, kBenchWidth_px, kBenchHeight_px, o.frame_rate_hz, o.rendered_frames, &frames))
     return false;
-  }
-  std::vector<std::uint8_t> frame(std::size_t(kBenchWidth_px) * kBenchHeight_px);
-  const MutableGreyImage view{frame.data(), kBenchWidth_px, kBenchHeight_px, kBenchWidth_px};
-  const int n = std::min(o.rendered_frames, scene.frame_count());
-  for (int i = 0; i < n; ++i)
-    if (!scene.render(i, view, nullptr) || !rec->add_frame(i + 1, view.view())) return false;
-  return n > 1;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (!rec->add_frame(static_cast<int>(i) + 1,
+                        GreyImageView{frames[i].data(), kBenchWidth_px, kBenchHeight_px, kBenchWidth_px}))
+      return false;
+  return frames.size() > 1;
 }
 
 // vtest_a's frames 1..real_frames enlarged 2x; false when absent or not 320x240.
@@ -136,6 +128,27 @@ bool replay_row(const std::string& set, const char* mode, const ExpansionDetecto
 }
 
 }  // namespace
+
+bool render_bench_approach(const std::string& data_dir, int w, int h, double fps, int max_frames,
+                           std::vector<std::vector<std::uint8_t>>* frames) {
+  ApproachSpec spec;
+  spec.width_px = w;
+  spec.height_px = h;
+  spec.fps = fps;
+  spec.textures_dir = data_dir.empty() ? "" : data_dir + "/textures";
+  ApproachScene scene;
+  std::string error;
+  if (!scene.init(spec, &error)) {
+    std::fprintf(stderr, "bench: %s\n", error.c_str());
+    return false;
+  }
+  const int n = std::min(max_frames, scene.frame_count());
+  for (int i = 0; i < n; ++i) {
+    frames->emplace_back(std::size_t(w) * std::size_t(h));
+    if (!scene.render(i, MutableGreyImage{frames->back().data(), w, h, w}, nullptr)) return false;
+  }
+  return true;
+}
 
 void enlarge_bilinear_2x(const std::uint8_t* src, int w, int h, std::uint8_t* dst) {
   const int ow = 2 * w;

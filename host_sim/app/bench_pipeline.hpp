@@ -34,6 +34,12 @@ struct PipelineBenchRow {
 // made or replayed. `rows` receives every row printed.
 bool run_pipeline_bench(const PipelineBenchOptions& options, std::vector<PipelineBenchRow>* rows);
 
+// The bench's rendered approach (real textures from data_dir when present):
+// at most max_frames frames of w x h, tightly packed. False with a message
+// on stderr when the scene cannot be made.
+bool render_bench_approach(const std::string& data_dir, int w, int h, double fps, int max_frames,
+                           std::vector<std::vector<std::uint8_t>>* frames);
+
 // Bilinear 2x enlargement (pixel centres: output (x + 0.5) / 2 - 0.5 in the
 // input, clamped at the borders). dst is 2 w x 2 h, tightly packed.
 void enlarge_bilinear_2x(const std::uint8_t* src, int width_px, int height_px, std::uint8_t* dst);

@@ -37,6 +37,24 @@ class CountingSink final : public loom::fw::DetectionSink {
 
 }  // namespace
 
+namespace {
+// Every step-th frame of the rendered approach (real textures when present),
+// w x h, into `camera`; `spec` gets the approach's settings (its rate).
+bool add_approach_frames(int w, int h, int step, loom::test::MemoryCamera* camera, loom::host::ApproachSpec* spec) {
+  spec->width_px = w;
+  spec->height_px = h;
+  spec->textures_dir = std::string(LOOM_DATA_DIR) + "/textures";
+  loom::host::ApproachScene scene;
+  if (!scene.init(*spec, nullptr)) return false;
+  for (int i = 0; i < scene.frame_count(); i += step) {
+    std::vector<std::uint8_t> pixels(std::size_t(w) * h);
+    if (!scene.render(i, loom::MutableGreyImage{pixels.data(), w, h, w}, nullptr)) return false;
+    camera->add_frame(std::move(pixels));
+  }
+  return true;
+}
+}  // namespace
+
 TEST_CASE("the heap counter sees a malloc made by project code") {
   if (!loom::test::heap_hooks_active()) {
     MESSAGE("skipped: sanitizer build owns malloc");
@@ -64,17 +82,8 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
   const bool reduced = loom::test::reduced_data_run();
   const int w = reduced ? 320 : 640, h = reduced ? 240 : 480;
   loom::host::ApproachSpec spec;
-  spec.width_px = w;
-  spec.height_px = h;
-  spec.textures_dir = std::string(LOOM_DATA_DIR) + "/textures";
-  loom::host::ApproachScene scene;
-  REQUIRE(scene.init(spec, nullptr));
   loom::test::MemoryCamera camera(w, h, spec.fps);
-  for (int i = 0; i < scene.frame_count(); i += 2) {
-    std::vector<std::uint8_t> pixels(std::size_t(w) * h);
-    REQUIRE(scene.render(i, loom::MutableGreyImage{pixels.data(), w, h, w}, nullptr));
-    camera.add_frame(std::move(pixels));
-  }
+  REQUIRE(add_approach_frames(w, h, 2, &camera, &spec));
   loom::hal::sim::RecordingAutopilot autopilot;
   loom::hal::VehicleState state;
   state.valid = true;
@@ -192,17 +201,8 @@ TEST_CASE("after seal, the plan task's execution loop (TreeExpand, checks, commi
   }
   const int w = 320, h = 240;
   loom::host::ApproachSpec spec;
-  spec.width_px = w;
-  spec.height_px = h;
-  spec.textures_dir = std::string(LOOM_DATA_DIR) + "/textures";
-  loom::host::ApproachScene scene;
-  REQUIRE(scene.init(spec, nullptr));
   loom::test::MemoryCamera camera(w, h, spec.fps);
-  for (int i = 0; i < scene.frame_count(); i += 4) {
-    std::vector<std::uint8_t> pixels(std::size_t(w) * h);
-    REQUIRE(scene.render(i, loom::MutableGreyImage{pixels.data(), w, h, w}, nullptr));
-    camera.add_frame(std::move(pixels));
-  }
+  REQUIRE(add_approach_frames(w, h, 4, &camera, &spec));
   loom::hal::sim::RecordingAutopilot autopilot;
   loom::hal::VehicleState state;
   state.valid = true;
