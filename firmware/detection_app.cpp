@@ -112,6 +112,14 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
     navigator_ = AvoidanceNavigator(nav);
     camera_intrinsics_ = nav.camera;
     if (uses_planner(config_.decision_policy) && !init_planner()) return fail("planner region refused");
+    use_state_estimator_ = uses_planner(config_.decision_policy) && config_.motion_enabled &&
+                           config_.planning.obstacles.track_source == TrackObstacleSource::kStateEstimator;
+    if (use_state_estimator_) {
+      ObstacleStateEstimatorConfig states;
+      states.camera = CameraIntrinsics{nav.camera.fx_px, nav.camera.fy_px, nav.camera.cx_px, nav.camera.cy_px,
+                                       double(nav.camera.width_px), double(nav.camera.height_px)};
+      state_estimator_ = ObstacleStateEstimator(states);
+    }
   }
 
   // The scheduler's rows from the timetable (firmware/task_table.hpp).
@@ -269,12 +277,37 @@ void DetectionApp::track_task(void* self) {
     }
   }
   build_obstacle_list(app.detector_.last(), app.reported_tracks_, &app.obstacles_);
+  if (app.use_state_estimator_ && app.have_motion_) app.step_obstacle_states();
+}
+
+// The reported tracks' states in the world frame, from the vehicle's own
+// motion (docs/obstacle-state.md); without a usable vehicle state, or when
+// the estimator refuses the step, the plan task sees no moving obstacle
+// from the tracks this frame (counted by the estimator).
+void DetectionApp::step_obstacle_states() {
+  hal::VehicleState state;
+  if (!autopilot_->read_state(&state) || !state.valid) {
+    obstacle_states_.clear();
+    return;
+  }
+  VehicleMotion vehicle;
+  vehicle.position_ned_m = Eigen::Vector3d(state.position_ned_m[0], state.position_ned_m[1], state.position_ned_m[2]);
+  vehicle.velocity_ned_mps =
+      Eigen::Vector3d(state.velocity_ned_mps[0], state.velocity_ned_mps[1], state.velocity_ned_mps[2]);
+  vehicle.roll_rad = state.roll_rad;
+  vehicle.pitch_rad = state.pitch_rad;
+  vehicle.yaw_rad = state.yaw_rad;
+  const double t_s = static_cast<double>(done_frame_.timestamp_us) * 1e-6;
+  if (!state_estimator_.step(t_s, vehicle, Span<const TrackReport>(reported_tracks_.data(), reported_tracks_.size()),
+                             {}, &obstacle_states_))
+    obstacle_states_.clear();
 }
 
 // Seed 001 III.3, Algorithm 2: one execution-loop step on the obstacles'
 // predictions (docs/planning.md, section 9). The frontal obstacle enters as
 // a static obstacle ahead; the moving ones come from the outside source
-// (the simulator's truth) or the interim track adapter.
+// (the simulator's truth), the tracks' world-frame states (stepped by
+// track) or the interim track adapter (PlanningObstacleConfig::track_source).
 void DetectionApp::plan_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
   if (app.planner_ == nullptr) return;
@@ -290,6 +323,8 @@ void DetectionApp::plan_task(void* self) {
   if (frontal_static_obstacle(app.detector_.last(), state, app.camera_intrinsics_, p.obstacles, &app.plan_obstacles_[0])) n = 1;
   if (app.obstacle_source_ != nullptr) {
     n += app.obstacle_source_->fill(app.now_s(), state, app.plan_obstacles_ + n, capacity - n);
+  } else if (app.use_state_estimator_) {
+    n += states_to_obstacles(app.obstacle_states_, p.obstacles, app.plan_obstacles_ + n, capacity - n);
   } else {
     n += tracks_to_obstacles(app.obstacles_, state, app.camera_intrinsics_, p.obstacles, app.plan_obstacles_ + n, capacity - n);
   }

@@ -134,6 +134,7 @@ class DetectionApp {
   static void plan_task(void* self);
   static void decide_task(void* self);
   static void log_task(void* self);
+  void step_obstacle_states();
   void navigate(double now, bool stale, const hal::VehicleState& state, bool state_ok);
   bool fail(const char* message);
   bool init_planner();
@@ -170,6 +171,11 @@ class DetectionApp {
   std::size_t plan_obstacle_count_ = 0;
   PlanningObstacleSource* obstacle_source_ = nullptr;
   PinholeIntrinsics camera_intrinsics_{};
+  // The reported tracks' world-frame states for the plan task
+  // (PlanningObstacleConfig::track_source), stepped by track.
+  ObstacleStateEstimator state_estimator_;
+  ObstacleStateReports obstacle_states_;
+  bool use_state_estimator_ = false;
   Decision last_decision_{};
   ExpansionResult no_result_{};  // what the navigator sees without the free-zone branch
   std::uint32_t results_made_ = 0;          // detect task runs that produced a result

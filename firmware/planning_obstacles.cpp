@@ -66,6 +66,29 @@ bool frontal_static_obstacle(const ExpansionResult& r, const hal::VehicleState& 
   return true;
 }
 
+std::size_t states_to_obstacles(const ObstacleStateReports& states, const PlanningObstacleConfig& config,
+                                PredictedObstacle* out, std::size_t capacity) {
+  std::size_t n = 0;
+  for (const ObstacleStateReport& r : states) {
+    if (n >= capacity) break;
+    if (r.bearing_updates == 0 || !r.position_ned_m.allFinite() || !r.velocity_ned_mps.allFinite()) continue;
+    PredictedObstacle& o = out[n];
+    o.position = NedPoint{static_cast<float>(r.position_ned_m.x()), static_cast<float>(r.position_ned_m.y()),
+                          static_cast<float>(r.position_ned_m.z())};
+    o.velocity = NedVelocity{static_cast<float>(r.velocity_ned_mps.x()), static_cast<float>(r.velocity_ned_mps.y()),
+                             static_cast<float>(r.velocity_ned_mps.z())};
+    o.radius_m = std::max(config.min_track_radius_m, static_cast<float>(0.5 * r.size_m));
+    const double pos_var = std::max(0.0, r.position_covariance_ned_m2.trace() / 3.0);
+    const double vel_var = std::max(0.0, r.velocity_covariance_ned_m2ps2.trace() / 3.0);
+    o.position_std_m = static_cast<float>(std::sqrt(pos_var));
+    o.velocity_std_mps = static_cast<float>(std::sqrt(vel_var));
+    o.accel_psd_m2_per_s3 = config.track_accel_psd_m2_per_s3;
+    if (!std::isfinite(o.radius_m) || !std::isfinite(o.position_std_m) || !std::isfinite(o.velocity_std_mps)) continue;
+    ++n;
+  }
+  return n;
+}
+
 std::size_t tracks_to_obstacles(const ObstacleList& list, const hal::VehicleState& state,
                                 const PinholeIntrinsics& camera, const PlanningObstacleConfig& config,
                                 PredictedObstacle* out, std::size_t capacity) {

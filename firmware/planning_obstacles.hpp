@@ -9,8 +9,11 @@
 //   sidestep, docs/avoidance.md), direction through the obstacle box's
 //   centre, radius from the box's extent at that range: the part of the ROI
 //   the free zones of Eq. 8-9 do not cover.
-// - tracks_to_obstacles (INTERIM, until the world-frame track estimator
-//   algo/tracking/obstacle_state_estimator replaces it): each reported
+// - states_to_obstacles: the world-frame states of the reported tracks
+//   (algo/tracking/obstacle_state_estimator, docs/obstacle-state.md) as
+//   spheres of the estimated size moving at the estimated velocity, their
+//   position and velocity standard deviations from the states' covariances.
+// - tracks_to_obstacles (the interim adapter, kept selectable): each reported
 //   track of seed 001 III.2 as a sphere on the bearing through its box
 //   centre at a range from its time to contact times the vehicle's closing
 //   speed along that bearing, or, when it is not closing, from a size prior
@@ -23,16 +26,26 @@
 // No heap, no clocks (times are the caller's).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 
 #include "algo/avoidance/obstacle_list.hpp"
 #include "algo/common/camera_roi.hpp"
 #include "algo/expansion/expansion_result.hpp"
 #include "algo/planning/predicted_obstacle.hpp"
+#include "algo/tracking/obstacle_state_estimator.hpp"
 #include "hal/autopilot.hpp"
 
 namespace loom::fw {
 
+// Where the plan task takes the moving obstacles from, when no outside
+// source is plugged in.
+enum class TrackObstacleSource : std::uint8_t {
+  kStateEstimator,  // states_to_obstacles (the default)
+  kInterimAdapter,  // tracks_to_obstacles
+};
+
 struct PlanningObstacleConfig {
+  TrackObstacleSource track_source = TrackObstacleSource::kStateEstimator;
   // Frontal obstacle: range limits (m) and the speed below which TTC gives
   // no range (m/s); the range then is default_frontal_range_m.
   float min_frontal_range_m = 1.0f;
@@ -50,6 +63,7 @@ struct PlanningObstacleConfig {
   float track_range_std_fraction = 0.3f;
   float track_velocity_std_mps = 1.5f;
   float track_accel_psd_m2_per_s3 = 1.0f;
+  float min_track_radius_m = 0.15f;  // a state's sphere is never smaller (a small drone's arm)
 };
 
 // Fills up to `capacity` obstacles at the tick's time; returns how many.
@@ -68,6 +82,14 @@ NedPoint camera_ray_ned(const PinholeIntrinsics& camera, float u_px, float v_px,
 // False when the result carries no obstacle (or the state is invalid).
 bool frontal_static_obstacle(const ExpansionResult& r, const hal::VehicleState& state, const PinholeIntrinsics& camera,
                              const PlanningObstacleConfig& config, PredictedObstacle* out);
+
+// The estimator's states into out[0..capacity); returns how many. Radius
+// half the estimated size (at least min_track_radius_m); position standard
+// deviation the RMS of the position covariance's axes, velocity likewise;
+// the acceleration density of track_accel_psd_m2_per_s3. States not yet
+// measured by a box are left out.
+std::size_t states_to_obstacles(const ObstacleStateReports& states, const PlanningObstacleConfig& config,
+                                PredictedObstacle* out, std::size_t capacity);
 
 // The tracks of `list` (not its frontal entry) into out[0..capacity); returns how many.
 std::size_t tracks_to_obstacles(const ObstacleList& list, const hal::VehicleState& state,

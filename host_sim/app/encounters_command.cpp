@@ -48,6 +48,7 @@ struct Settings {
   std::uint32_t seed = 1;
   std::string out_dir;
   bool truth_tracks = false;
+  bool interim_track_adapter = false;
   int jobs = 2;
   std::string textures_dir;
 };
@@ -57,12 +58,13 @@ bool read_settings(const CliArgs& args, const char* default_data_dir, Settings* 
   const double seed = args.get_double("--seed", 1);
   s->out_dir = args.get("--out", "");
   if (s->out_dir.empty() || !(n >= 1 && n <= 100000) || !(seed >= 0 && seed < 4294967296.0)) {
-    std::fprintf(stderr, "loom_sim encounters: --n N (1..100000) --seed S --out OUT [--truth-tracks] [--jobs J]\n");
+    std::fprintf(stderr, "loom_sim encounters: --n N (1..100000) --seed S --out OUT [--truth-tracks | --interim-track-adapter] [--jobs J]\n");
     return false;
   }
   s->n = static_cast<int>(n);
   s->seed = static_cast<std::uint32_t>(seed);
   s->truth_tracks = args.has("--truth-tracks");
+  s->interim_track_adapter = args.has("--interim-track-adapter");
   s->jobs = std::max(1, static_cast<int>(args.get_double("--jobs", 2)));
   const std::string data_dir = args.get("--data", default_data_dir);
   s->textures_dir = data_dir.empty() ? "" : data_dir + "/textures";
@@ -152,6 +154,7 @@ EncounterRecord fly_encounter(const EncounterSpec& spec, std::uint32_t seed, int
   rec.encounter = make_encounter(spec, seed, index);
   for (int p = 0; p < kEncounterPolicyCount; ++p) {
     FlightOptions o = encounter_flight_options(rec.encounter, kEncounterPolicies[p], truth_tracks, textures_dir);
+    if (spec.interim_track_adapter) o.app.planning.obstacles.track_source = fw::TrackObstacleSource::kInterimAdapter;
     o.keep_samples = keep_samples;
     // The plotted encounter's full-decision app shows its memory map (the planner's region).
     if (keep_samples && kEncounterPolicies[p] == DecisionPolicy::kFull) o.memory_map_out = stdout;
@@ -170,7 +173,8 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   Settings settings;
   if (!read_settings(args, default_data_dir, &settings)) return 2;
   ::mkdir(settings.out_dir.c_str(), 0755);
-  const EncounterSpec spec;
+  EncounterSpec spec;
+  spec.interim_track_adapter = settings.interim_track_adapter;
   std::vector<EncounterRecord> records(std::size_t(settings.n));
   std::atomic<int> next{0};
   const auto t0 = std::chrono::steady_clock::now();

@@ -38,6 +38,10 @@ inline constexpr int kEncounterGeometryCount = 7;
 const char* to_string(EncounterGeometry g);
 
 struct EncounterSpec {
+  // The whole pipeline's moving obstacles: the tracks' world-frame states
+  // (the default) or the interim track adapter (--interim-track-adapter),
+  // firmware/planning_obstacles.hpp.
+  bool interim_track_adapter = false;
   double altitude_m = 6.0;       // the mission's height above the ground
   double mission_length_m = 32.0;
   double cruise_speed_mps = 2.5;  // below the truth vehicle's ~3.6 m/s at 12 deg of tilt
