@@ -12,6 +12,7 @@
 #include "host_sim/app/encounters_command.hpp"
 #include "host_sim/flight/encounter.hpp"
 #include "host_sim/flight/flight.hpp"
+#include "tests/support/emulation.hpp"
 
 namespace {
 
@@ -44,6 +45,10 @@ TEST_CASE("encounters: the same seed draws and flies the same encounter") {
   CHECK(a.intruder_objects == b.intruder_objects);
   const loom::host::Encounter other = loom::host::make_encounter(spec, 2, 0);
   CHECK(other.scenario != a.scenario);
+  if (loom::test::reduced_data_run()) {
+    MESSAGE("reduced run (qemu or sanitizers): the draws only; the flights are checked by the host build");
+    return;
+  }
 
   const loom::host::FlightResult r1 = fly(a, loom::DecisionPolicy::kFull);
   const loom::host::FlightResult r2 = fly(b, loom::DecisionPolicy::kFull);
@@ -57,6 +62,10 @@ TEST_CASE("encounters: the same seed draws and flies the same encounter") {
 }
 
 TEST_CASE("encounters: the full decision beats straight flight on head-on and crossing encounters") {
+  if (loom::test::reduced_data_run()) {
+    MESSAGE("reduced run (qemu or sanitizers): skipped, six closed-loop flights; the host build checks them");
+    return;
+  }
   const loom::host::EncounterSpec spec;
   int full_ok = 0, straight_ok = 0;
   // Seed 1: 0 head-on (three intruders), 2 crossing at 90 deg, 3 crossing at 135 deg with a pillar.
