@@ -46,14 +46,21 @@ double size_share(const ExpansionDetectorConfig& config) {
   return (config.size_ratio_threshold - 1.0) / (std::sqrt(config.area_ratio_threshold) - 1.0);
 }
 
+// The closing test's thresholds for a time to contact ttc_s over dt: the
+// linear scale 1 + dt / ttc_s, its square for the area, the size share of it.
+void closing_thresholds(const ExpansionDetectorConfig& config, double interval_s, double ttc_s,
+                        double* size_threshold, double* area_threshold) {
+  const double linear = 1.0 + interval_s / ttc_s;
+  *area_threshold = linear * linear;
+  *size_threshold = 1.0 + size_share(config) * (linear - 1.0);
+}
+
 }  // namespace
 
 void thresholds_for_interval(const ExpansionDetectorConfig& config, double interval_s, double* size_threshold,
                              double* area_threshold) {
   if (config.ttc_threshold_s > 0.0 && interval_s > 0.0) {
-    const double linear = 1.0 + interval_s / config.ttc_threshold_s;
-    *area_threshold = linear * linear;
-    *size_threshold = 1.0 + size_share(config) * (linear - 1.0);
+    closing_thresholds(config, interval_s, config.ttc_threshold_s, size_threshold, area_threshold);
   } else {
     *area_threshold = config.area_ratio_threshold;
     *size_threshold = config.size_ratio_threshold;
@@ -302,14 +309,14 @@ SetVerdict judge_set(const ExpansionDetectorConfig& config, const ConsensusSetSt
   // fill_ttc_threshold_s (the closing test at that longer time to contact).
   if (config.fill_ttc_threshold_s > 0 && interval_s > 0 && config.fill_fraction_of_roi > 0 &&
       st.hull_cur_px2 >= config.fill_fraction_of_roi * roi_area_px2) {
-    const double linear = 1.0 + interval_s / config.fill_ttc_threshold_s;
-    const double fill_size_thr = 1.0 + size_share(config) * (linear - 1.0);
-    const double m = std::min(log_margin(area, linear * linear), log_margin(st.ratio_mkp, fill_size_thr));
+    double fill_size_thr = 0, fill_area_thr = 0;
+    closing_thresholds(config, interval_s, config.fill_ttc_threshold_s, &fill_size_thr, &fill_area_thr);
+    const double m = std::min(log_margin(area, fill_area_thr), log_margin(st.ratio_mkp, fill_size_thr));
     if (v.margin < 1.0 && m >= 1.0) {
       v.margin = m;
       v.trigger = ExpansionTrigger::kFilling;
       v.size_threshold = fill_size_thr;
-      v.area_threshold = linear * linear;
+      v.area_threshold = fill_area_thr;
     }
   }
   const bool big_enough = st.hull_cur_px2 >= config.min_hull_fraction * roi_area_px2;

@@ -65,24 +65,29 @@ NedPoint ClRrt::draw_sample(ParkMiller& rng) const {
   return NedPoint{lerp(x_lo, x_hi, ux), lerp(y_lo, y_hi, uy), lerp(z_lo, z_hi, uz)};
 }
 
-bool ClRrt::try_goal(std::size_t i) {
-  TreeNode& q = nodes_[i];
-  q.goal_tried = true;
+bool ClRrt::try_edge(const TreeNode& q, const NedPoint& reference, EdgeResult* e) {
   ++total_edges_;
   scratch_.clear();
   EdgeRequest r;
   r.start = q.state;
   r.start_time_s = q.time_s;
   r.segment_start = q.reference;
-  r.reference = problem_.goal;
+  r.reference = reference;
   r.speed_mps = config_.cruise_speed_mps;
   r.arrival_radius_m = config_.arrival_radius_m;
-  r.max_duration_s = config_.edge_time_slack * distance_m(q.state.position, problem_.goal) / config_.cruise_speed_mps +
+  r.max_duration_s = config_.edge_time_slack * distance_m(q.state.position, reference) / config_.cruise_speed_mps +
                      config_.edge_settle_time_s;
-  const EdgeResult e = simulate_edge(model_, r, scratch_);
-  if (e.storage_full) ++storage_full_edges_;
-  if (!e.reached) return false;
-  if (!check_trajectory(scratch_.span(), problem_.obstacles, problem_.safety, problem_.airspace).ok()) return false;
+  *e = simulate_edge(model_, r, scratch_);
+  if (e->storage_full) ++storage_full_edges_;
+  if (!e->reached) return false;
+  return check_trajectory(scratch_.span(), problem_.obstacles, problem_.safety, problem_.airspace).ok();
+}
+
+bool ClRrt::try_goal(std::size_t i) {
+  TreeNode& q = nodes_[i];
+  q.goal_tried = true;
+  EdgeResult e;
+  if (!try_edge(q, problem_.goal, &e)) return false;
   q.goal_reachable = true;
   q.cost_to_go_m = e.length_m;
   return true;
@@ -127,21 +132,8 @@ ExpandReport ClRrt::expand(ParkMiller& rng, int max_edge_simulations) {
       if (distance_m(q.state.position, target) <= 2.0f * config_.arrival_radius_m) continue;
       ++tried;
       ++rep.edge_simulations;
-      ++total_edges_;
-      scratch_.clear();
-      EdgeRequest r;  // line 5
-      r.start = q.state;
-      r.start_time_s = q.time_s;
-      r.segment_start = q.reference;
-      r.reference = target;
-      r.speed_mps = config_.cruise_speed_mps;
-      r.arrival_radius_m = config_.arrival_radius_m;
-      r.max_duration_s = config_.edge_time_slack * distance_m(q.state.position, target) / config_.cruise_speed_mps +
-                         config_.edge_settle_time_s;
-      const EdgeResult e = simulate_edge(model_, r, scratch_);
-      if (e.storage_full) ++storage_full_edges_;
-      if (!e.reached) continue;
-      if (!check_trajectory(scratch_.span(), problem_.obstacles, problem_.safety, problem_.airspace).ok()) continue;
+      EdgeResult e;
+      if (!try_edge(q, target, &e)) continue;  // line 5
       TreeNode n;  // lines 6-7, 11
       n.state = e.end;
       n.reference = target;

@@ -138,6 +138,10 @@ class ClRrt {
 
  private:
   bool try_goal(std::size_t node);
+  // Line 5 and the constraint check: the closed-loop edge from q towards
+  // `reference` (into scratch_), counted; true when it arrives and keeps
+  // every constraint.
+  bool try_edge(const TreeNode& q, const NedPoint& reference, EdgeResult* e);
   bool optimizing() const;
   void fill_report(ExpandReport& r) const;
 
