@@ -1,18 +1,59 @@
 # doctest binaries, one per area, each registered with ctest.
-# loom_register_test(name): the ctest entry of a test binary, its timeout
-# and, cross-compiled, the emulation flag.
-function(loom_register_test name)
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 900)
-  # Under qemu, wall-clock checks mean nothing: tests read this and skip them.
+#
+# Labels choose what each build runs (tests/run_all.sh, toolchains/cross_test.sh):
+#   qemu         also run under emulation by cross_test.sh: the unit, HAL,
+#                memory and loom_flight tests and the integration shards
+#                named in LOOM_QEMU_INTEGRATION_SHARDS. The rest of the
+#                integration suite is the host builds' job: the same code,
+#                10-30 times slower under qemu.
+#   integration  the integration shards
+#
+# loom_test_options(test labels): the timeout, the labels and, cross-compiled,
+# the emulation flag (under qemu wall-clock checks mean nothing: tests read
+# it and skip them; emulated, the suites run 10-30 times slower).
+function(loom_test_options test labels)
+  set_tests_properties(${test} PROPERTIES TIMEOUT 900 LABELS "${labels}")
   if(CMAKE_CROSSCOMPILING)
-    # Emulated, the suites run 10-30 times slower than on the host.
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT LOOM_UNDER_EMULATION=1 TIMEOUT 1800)
+    set_tests_properties(${test} PROPERTIES ENVIRONMENT LOOM_UNDER_EMULATION=1 TIMEOUT 1800)
   endif()
 endfunction()
+function(loom_register_test name)
+  add_test(NAME ${name} COMMAND ${name})
+  loom_test_options(${name} qemu)
+endfunction()
 
-# Data-dependent tests read ../shared/data and skip, saying so, when absent.
-function(loom_test name)
+# The integration binary is one ctest entry per source file (a shard), so
+# that ctest -j spreads the suite over the cores; the long intruder file is
+# two shards. A shard whose filter selects no test case fails (doctest then
+# prints "test cases: 0"), so a renamed test cannot leave its shard empty.
+set(LOOM_QEMU_INTEGRATION_SHARDS replay replay_io_errors gap_timing synthetic_approach dev_data detector_robustness)
+function(loom_add_shard binary shard labels)
+  add_test(NAME ${binary}_${shard} COMMAND ${binary} ${ARGN})
+  loom_test_options(${binary}_${shard} "${labels}")
+  set_tests_properties(${binary}_${shard} PROPERTIES FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")
+endfunction()
+function(loom_register_integration_shards binary)
+  foreach(source IN LISTS ARGN)
+    get_filename_component(file ${source} NAME)
+    string(REGEX REPLACE "^test_(.*)[.]cpp$" "\\1" shard ${file})
+    set(labels integration)
+    if(shard IN_LIST LOOM_QEMU_INTEGRATION_SHARDS)
+      list(APPEND labels qemu)
+    endif()
+    if(shard STREQUAL "intruders")
+      # The rendered-intruder set is most of this file's time: a shard of its own.
+      set(rendered "the default motion detector and tracker find and keep*")
+      loom_add_shard(${binary} intruders_rendered "${labels}" --source-file=*/${file} "--test-case=${rendered}")
+      loom_add_shard(${binary} intruders_rest "${labels}" --source-file=*/${file} "--test-case-exclude=${rendered}")
+    else()
+      loom_add_shard(${binary} ${shard} "${labels}" --source-file=*/${file})
+    endif()
+  endforeach()
+endfunction()
+
+# A test binary on the host simulation. Data-dependent tests read
+# ../shared/data and skip, saying so, when absent.
+function(loom_test_binary name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE loom_host_sim loom_onboard doctest::doctest)
   target_compile_definitions(${name} PRIVATE
@@ -21,6 +62,9 @@ function(loom_test name)
     LOOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/data_dir.hpp)
   loom_project_warnings(${name})
+endfunction()
+function(loom_test name)
+  loom_test_binary(${name} ${ARGN})
   loom_register_test(${name})
 endfunction()
 
@@ -30,7 +74,8 @@ file(GLOB_RECURSE LOOM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 list(FILTER LOOM_UNIT_TEST_SOURCES EXCLUDE REGEX "unit/hal/(mavlink|posix|autopilot_mavlink)/")
 loom_test(loom_unit_tests doctest_main.cpp ${LOOM_UNIT_TEST_SOURCES})
 file(GLOB LOOM_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
-loom_test(loom_integration_tests doctest_main.cpp ${LOOM_INTEGRATION_TEST_SOURCES})
+loom_test_binary(loom_integration_tests doctest_main.cpp ${LOOM_INTEGRATION_TEST_SOURCES})
+loom_register_integration_shards(loom_integration_tests ${LOOM_INTEGRATION_TEST_SOURCES})
 # Counts heap calls by replacing operator new and malloc: a binary of its own.
 loom_test(loom_memory_tests doctest_main.cpp memory/heap_counter.cpp memory/steady_state_test.cpp)
 
@@ -104,3 +149,12 @@ foreach(flight IN LISTS LOOM_SITL_FLIGHTS)
   endif()
   math(EXPR LOOM_SITL_PORT "${LOOM_SITL_PORT} + 1")
 endforeach()
+
+# ctest -j starts the costliest tests first; a fresh build has no timings
+# yet (Testing/Temporary/CTestCostData.txt), so the long shards carry their
+# idle host-release seconds, measured on the CI's kind of 2-core machine,
+# and start first instead of last.
+set_tests_properties(loom_integration_tests_intruders_rendered PROPERTIES COST 85)
+set_tests_properties(loom_integration_tests_closed_loop PROPERTIES COST 50)
+set_tests_properties(loom_integration_tests_intruders_rest PROPERTIES COST 42)
+set_tests_properties(loom_integration_tests_encounters PROPERTIES COST 25)

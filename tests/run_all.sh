@@ -2,12 +2,15 @@
 # THE test command (README, CI): every build the project ships, each with its
 # tests.
 #   1. dependencies (only what is missing)
-#   2. host-release: configure, build, ctest
-#      and its ctest again with LOOM_DATA_DIR at an empty folder (no ../shared)
+#   2. host-release: configure, build, ctest (every figure on the full sets)
+#      and the unit, memory and integration tests again with LOOM_DATA_DIR at
+#      an empty folder (no ../shared: the skips and procedural textures, on
+#      the reduced sets, LOOM_REDUCED_RUN=1)
 #   3. host-debug (AddressSanitizer + UndefinedBehaviorSanitizer): configure, build, ctest
-#   4. aarch64 cross build, tests under qemu-user (toolchains/cross_test.sh)
-#   5. armhf cross build of loom_flight alone, its self-test under qemu-arm
-#      (toolchains/cross_test.sh armhf --flight-only: no test suites, for time)
+#   4. aarch64 cross build, the tests labelled qemu under qemu-user
+#      (toolchains/cross_test.sh; tests/CMakeLists.txt says what the label holds)
+#   5. armhf cross build of loom_flight and the unit and HAL tests, run under
+#      qemu-arm (toolchains/cross_test.sh armhf --unit-only)
 # Exits non-zero if any stage fails; later stages still run so that one CI run
 # shows every failure. Elapsed time is printed per stage (budget: under 40
 # minutes on 2 cores from a fresh machine).
@@ -65,17 +68,17 @@ host_preset host-release
 # The same binaries as a clone without ../shared would run them: data tests
 # skip, rendered tests use procedural textures (tests/support/data_dir.hpp).
 no_shared_dir="$(mktemp -d)"
-stage "host-release: ctest without ../shared" env LOOM_DATA_DIR="$no_shared_dir" \
-  ctest --preset host-release -j "$jobs" --no-tests=error || true
+stage "host-release: ctest without ../shared" env LOOM_DATA_DIR="$no_shared_dir" LOOM_REDUCED_RUN=1 \
+  ctest --preset host-release -j "$jobs" --no-tests=error -R '^loom_(unit|memory|integration)_tests' || true
 rmdir "$no_shared_dir" 2>/dev/null || true
 host_preset host-debug
 
 if [[ "${LOOM_SKIP_CROSS:-0}" == "1" ]]; then
   results+=("$(printf '%-34s %-6s' "aarch64 cross build + qemu ctest" skipped) (LOOM_SKIP_CROSS=1)")
-  results+=("$(printf '%-34s %-6s' "armhf loom_flight + qemu self-test" skipped) (LOOM_SKIP_CROSS=1)")
+  results+=("$(printf '%-34s %-6s' "armhf unit tests under qemu" skipped) (LOOM_SKIP_CROSS=1)")
 else
   stage "aarch64 cross build + qemu ctest" bash toolchains/cross_test.sh aarch64 || true
-  stage "armhf loom_flight + qemu self-test" bash toolchains/cross_test.sh armhf --flight-only || true
+  stage "armhf unit tests under qemu" bash toolchains/cross_test.sh armhf --unit-only || true
 fi
 
 echo

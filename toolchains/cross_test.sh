@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
 # One command for the cross build: dependencies, sysroot, configure, build, and
-# the test suite run under qemu-user.
+# the tests run under qemu-user.
 #
-#   toolchains/cross_test.sh [aarch64]               (default; CI runs it)
-#   toolchains/cross_test.sh armhf                   (32-bit ARMv7 and later: everything)
-#   toolchains/cross_test.sh armhf --flight-only     (CI: loom_flight alone, its self-test under qemu)
+#   toolchains/cross_test.sh [aarch64]              (CI) everything built; the
+#                                                   tests labelled qemu run
+#   toolchains/cross_test.sh armhf --unit-only      (CI) loom_flight and the unit
+#                                                   and HAL test binaries; those run
+#   toolchains/cross_test.sh TARGET --all-tests     everything built, the whole suite
+#                                                   run under qemu (about 15 min for
+#                                                   aarch64 here; not in CI)
 #
+# The label qemu (tests/CMakeLists.txt) is the unit, HAL and memory tests
+# and the integration shards that exercise the target's C library, file
+# reads and arithmetic; the closed-loop flights and the long rendered sets
+# are the host builds' job (the same code, 10-30 times slower here).
 # Every mode ends with loom_flight --self-test under qemu, prints the
 # binary's size and its start-up pool bytes (docs/onboard.md), and replays a
-# 20-frame recording written on the spot. --flight-only
-# builds the one target and skips the test suites: the 32-bit build's check
-# in CI within the run's time budget (docs/cross-compiling.md, "armhf").
+# 20-frame recording written on the spot.
 #
 # The sysroot is cached (see make_sysroot.sh) and the build directory
 # (build/aarch64 or build/armhf) is kept, so a rerun only rebuilds what changed.
@@ -22,13 +28,14 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
 
 target="${1:-aarch64}"
-flight_only=0
-if [[ "${2:-}" == "--flight-only" ]]; then
-  flight_only=1
-elif [[ -n "${2:-}" ]]; then
-  echo "usage: $0 [aarch64|armhf] [--flight-only]" >&2
-  exit 2
-fi
+usage="usage: $0 [aarch64|armhf] [--unit-only|--all-tests]"
+tests=qemu
+case "${2:-}" in
+  "") ;;
+  --unit-only) tests=unit ;;
+  --all-tests) tests=all ;;
+  *) echo "$usage" >&2; exit 2 ;;
+esac
 case "$target" in
   aarch64)
     debian_arch=arm64
@@ -45,7 +52,7 @@ case "$target" in
     file_pattern='ELF 32-bit LSB .*ARM, EABI5'
     ;;
   *)
-    echo "usage: $0 [aarch64|armhf] [--flight-only]" >&2
+    echo "$usage" >&2
     exit 2
     ;;
 esac
@@ -95,10 +102,10 @@ begin "configure (preset $preset)"
 cmake --preset "$preset"
 end "configure"
 
-if [[ $flight_only -eq 1 ]]; then
-  begin "build loom_flight (-j$jobs)"
-  cmake --build --preset "$preset" -j "$jobs" --target loom_flight
-  end "build loom_flight"
+if [[ $tests == unit ]]; then
+  begin "build loom_flight and the unit tests (-j$jobs)"
+  cmake --build --preset "$preset" -j "$jobs" --target loom_flight loom_unit_tests loom_hal_tests
+  end "build"
 else
   begin "build (-j$jobs)"
   cmake --build --preset "$preset" -j "$jobs"
@@ -127,13 +134,15 @@ for f in "${binaries[@]}"; do
 done
 end "file check"
 
-if [[ $flight_only -eq 0 ]]; then
-  begin "ctest under qemu (-j$jobs)"
-  # The test presets print output on failure; --no-tests=error turns an empty
-  # suite into a failure instead of a silent pass.
-  ctest --preset "$preset" -j "$jobs" --no-tests=error
-  end "ctest"
-fi
+begin "ctest under qemu: $tests (-j$jobs)"
+# The test presets print output on failure; --no-tests=error turns an empty
+# selection into a failure instead of a silent pass.
+case "$tests" in
+  qemu) ctest --preset "$preset" -j "$jobs" --no-tests=error -L '^qemu$' ;;
+  unit) ctest --preset "$preset" -j "$jobs" --no-tests=error -R '^loom_(unit|hal)_tests$' ;;
+  all) ctest --preset "$preset" -j "$jobs" --no-tests=error ;;
+esac
+end "ctest ($tests)"
 
 begin "loom_flight --self-test under qemu"
 flight="$build_dir/bin/loom_flight"

@@ -114,7 +114,7 @@ TEST_CASE("a textured person-sized panel in the path is detected and passed left
 
 TEST_CASE("a wide hanging obstacle is passed over or under it") {
   if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu or sanitizers): the hanging-obstacle flight runs in the host release build only");
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): the hanging-obstacle flight runs in the host release build only");
     return;
   }
   // 5 m wide: no free zone left or right in the ROI at detection range, so
@@ -138,7 +138,7 @@ TEST_CASE("a wide hanging obstacle is passed over or under it") {
 
 TEST_CASE("hovering, the vehicle backs away from a walker coming at it (the second scenario)") {
   if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu or sanitizers): the hover flight runs in the host release build only");
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): the hover flight runs in the host release build only");
     return;
   }
   const FlightResult r = fly_file("hover_backward.scn", 1);
@@ -151,7 +151,7 @@ TEST_CASE("hovering, the vehicle backs away from a walker coming at it (the seco
 
 TEST_CASE("an untextured wall gives no keypoints to grow and is not detected; flying on blind the vehicle hits it") {
   if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu or sanitizers): the untextured wall flight runs in the host release build only");
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): the untextured wall flight runs in the host release build only");
     return;
   }
   const FlightResult r = fly_file("untextured_wall.scn", 1);
@@ -163,7 +163,7 @@ TEST_CASE("an untextured wall gives no keypoints to grow and is not detected; fl
 
 TEST_CASE("a flight is deterministic: the same scenario and seed fly the same trajectory") {
   if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu or sanitizers): determinism is checked in the host release build");
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): determinism is checked in the host release build");
     return;
   }
   const FlightResult a = fly_file("straight_panel.scn", 7);

@@ -49,7 +49,7 @@ TEST_CASE("the default detector finds at least 5 of the 6 real approach events w
   const bool reduced = loom::test::reduced_data_run();
   if (reduced) {
     sequences.resize(std::min<std::size_t>(sequences.size(), 2));
-    MESSAGE("reduced run (qemu or sanitizers): scoring " << sequences.size() << " sequences against score_events.py only; "
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): scoring " << sequences.size() << " sequences against score_events.py only; "
                                         << "the 5-of-6 figure is checked by the host build");
   }
   const bool python = python_available();

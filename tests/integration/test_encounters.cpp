@@ -46,7 +46,7 @@ TEST_CASE("encounters: the same seed draws and flies the same encounter") {
   const loom::host::Encounter other = loom::host::make_encounter(spec, 2, 0);
   CHECK(other.scenario != a.scenario);
   if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu or sanitizers): the draws only; the flights are checked by the host build");
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): the draws only; the flights are checked by the host build");
     return;
   }
 
@@ -63,7 +63,7 @@ TEST_CASE("encounters: the same seed draws and flies the same encounter") {
 
 TEST_CASE("encounters: the full decision beats straight flight on head-on and crossing encounters") {
   if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu or sanitizers): skipped, six closed-loop flights; the host build checks them");
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): skipped, six closed-loop flights; the host build checks them");
     return;
   }
   const loom::host::EncounterSpec spec;

@@ -117,7 +117,7 @@ std::string name_of(const std::string& textures) { return textures.empty() ? "pr
 TEST_CASE("the default motion detector and tracker find and keep the rendered intruders on every seed") {
   cv::setNumThreads(0);
   const bool reduced = loom::test::reduced_data_run();
-  if (reduced) MESSAGE("reduced run (qemu or sanitizers): one 30-frame sequence; the figures are checked by the host build");
+  if (reduced) MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): one 30-frame sequence; the figures are checked by the host build");
   for (const std::string& textures : texture_sources()) {
     double worst_recall = 1, worst_precision = 1, worst_mota = 1;
     double gaps = 0, bridged = 0;

@@ -62,7 +62,7 @@ TEST_CASE("the default motion detector and tracker find the walkers of vtest_a (
   options.report = nullptr;
   if (reduced) {
     options.max_frames = 120;
-    MESSAGE("reduced run (qemu or sanitizers): the first 120 frames only; the full figures are checked by the host build");
+    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): the first 120 frames only; the full figures are checked by the host build");
   }
   loom::host::ReplaySummary run;
   std::string error;

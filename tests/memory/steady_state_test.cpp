@@ -73,12 +73,14 @@ TEST_CASE("the heap counter sees a malloc made by project code") {
   CHECK(loom::test::heap_counts().project_calls == 0);
 }
 
-TEST_CASE("after seal, 200 frames through the firmware app make no project heap allocation and OpenCV's heap stays flat") {
+TEST_CASE("after seal, frames through the firmware app make no project heap allocation and OpenCV's heap stays flat") {
   if (!loom::test::heap_hooks_active()) {
     MESSAGE("skipped: sanitizer build owns malloc, so heap calls cannot be counted here");
     return;
   }
-  // 640x480 on the host; a reduced run (qemu) takes 320x240 for the same 200 frames.
+  // 200 frames at 640x480 on the host; a reduced run takes 320x240, and
+  // under qemu (30 times slower) 60 of them: enough for the heap-flatness
+  // check over two halves, while the host build counts the full 200.
   const bool reduced = loom::test::reduced_data_run();
   const int w = reduced ? 320 : 640, h = reduced ? 240 : 480;
   loom::host::ApproachSpec spec;
@@ -101,7 +103,7 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
   CHECK(app->pools().sealed());
 
   const auto period_us = static_cast<std::int64_t>(1e6 / spec.fps);
-  const int warm_up_frames = 20, measured_frames = 200;
+  const int warm_up_frames = 20, measured_frames = loom::test::under_emulation() ? 60 : 200;
   for (int i = 0; i < warm_up_frames; ++i) {
     app->tick();
     clock.advance_us(period_us);
@@ -121,14 +123,14 @@ TEST_CASE("after seal, 200 frames through the firmware app make no project heap 
   MESSAGE("steady state over " << measured_frames << " frames: project heap calls " << counts.project_calls
                                << ", OpenCV heap calls " << counts.foreign_calls << " ("
                                << counts.foreign_calls / measured_frames << " per frame); heap in use after warm-up "
-                               << in_use_start << " B, at frame 100 " << in_use_mid << " B, at frame 200 "
-                               << in_use_end << " B, peak " << in_use_peak << " B");
+                               << in_use_start << " B, at frame " << measured_frames / 2 << " " << in_use_mid << " B, at frame "
+                               << measured_frames << " " << in_use_end << " B, peak " << in_use_peak << " B");
   const auto pool_stats = app->mat_allocator().stats();
   MESSAGE("OpenCV matrices from the sealed pool: " << pool_stats.pool_allocations << ", fallbacks to the heap: "
                                                     << pool_stats.fallback_total());
   CHECK(sink.frames >= warm_up_frames + measured_frames - 1);
   CHECK(counts.project_calls == 0);
-  // Flat: what OpenCV holds after 200 frames is what it held after warm-up
+  // Flat: what OpenCV holds after the measured frames is what it held after warm-up
   // (temporaries come and go inside each call).
   const long growth = static_cast<long>(in_use_end) - static_cast<long>(in_use_start);
   CHECK(growth <= 64 * 1024);
