@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "host_sim/app/progress_meter.hpp"
 #include "host_sim/flight/flight_plot.hpp"
 #include "host_sim/scoring/quantile.hpp"
 
@@ -194,14 +195,16 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   spec.interim_track_adapter = settings.interim_track_adapter;
   std::vector<EncounterRecord> records(std::size_t(settings.n));
   std::atomic<int> next{0};
+  ProgressMeter progress("encounters", "encounters", settings.n);
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&]() {
-    for (int i = next.fetch_add(1); i < settings.n; i = next.fetch_add(1))
+    for (int i = next.fetch_add(1); i < settings.n; i = next.fetch_add(1), progress.step())
       records[std::size_t(i)] = fly_encounter(spec, settings.seed, i, settings.truth_tracks, settings.textures_dir, i == 0);
   };
   std::vector<std::thread> threads;
   for (int j = 0; j < settings.jobs; ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
+  progress.finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // Tallies per geometry and policy; then rows by static obstacle (without,

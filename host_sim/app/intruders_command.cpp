@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "host_sim/app/progress_meter.hpp"
 #include "host_sim/render/intruder_scene.hpp"
 
 namespace loom::host {
@@ -50,7 +51,8 @@ int run_intruders_command(const CliArgs& args, const char* default_data_dir) {
   }
   const auto start = std::chrono::steady_clock::now();
   int objects = 0;
-  for (int i = 0; i < sequences; ++i) {
+  ProgressMeter progress("intruders", "sequences", sequences);
+  for (int i = 0; i < sequences; ++i, progress.step()) {
     IntruderSequence sequence;
     char name[32];
     std::snprintf(name, sizeof name, "/seq_%02d", i);
@@ -61,6 +63,7 @@ int run_intruders_command(const CliArgs& args, const char* default_data_dir) {
     }
     objects += sequence.object_count;
   }
+  progress.finish();
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const int frames = sequences * spec.frames;
   std::printf("rendered %d sequences x %d frames (%dx%d, %s, %d objects) to %s in %.1f s (%.1f ms/frame)\n",

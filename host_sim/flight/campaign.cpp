@@ -17,6 +17,7 @@
 #include "host_sim/flight/flight.hpp"
 #include "host_sim/flight/flight_plot.hpp"
 #include "host_sim/app/fly_command.hpp"
+#include "host_sim/app/progress_meter.hpp"
 #include "host_sim/render/texture.hpp"
 
 namespace loom::host {
@@ -234,9 +235,10 @@ FlightOptions campaign_flight_options(const CliArgs& args, const std::string& de
 // Flies every flight, `jobs` at a time; answers the wall time taken.
 double fly_all(const CampaignSettings& settings, const FlightOptions& options, std::vector<FlightRecord>* records) {
   std::atomic<int> next{0};
+  ProgressMeter progress("campaign", "flights", settings.flights);
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&]() {
-    for (int i = next.fetch_add(1); i < settings.flights; i = next.fetch_add(1)) {
+    for (int i = next.fetch_add(1); i < settings.flights; i = next.fetch_add(1), progress.step()) {
       FlightRecord& rec = (*records)[std::size_t(i)];
       const std::string text = campaign_flight_text(i, settings.seed, settings.fps_hz);
       if (!parse_scenario(text, settings.seed + std::uint32_t(i), &rec.scenario, &rec.error)) continue;
@@ -249,6 +251,7 @@ double fly_all(const CampaignSettings& settings, const FlightOptions& options, s
   std::vector<std::thread> threads;
   for (int j = 0; j < settings.jobs; ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
+  progress.finish();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

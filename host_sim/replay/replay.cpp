@@ -1,4 +1,5 @@
 #include "host_sim/replay/replay.hpp"
+#include "host_sim/app/progress_meter.hpp"
 #include "host_sim/scoring/quantile.hpp"
 
 #include <algorithm>
@@ -78,20 +79,25 @@ struct FrameTimes {
 };
 
 // Ticks the app one camera period at a time to the end of the recording
-// (or max_frames), timing the frames that ran the tasks.
-FrameTimes run_frames(const ReplayOptions& options, std::int64_t period_us, hal::SteppedClock* schedule_clock,
-                      fw::DetectionApp* app) {
+// (or max_frames), timing the frames that ran the tasks; progress on a
+// terminal's stderr, counted in captured frames of the recording's total.
+FrameTimes run_frames(const ReplayOptions& options, std::int64_t period_us, std::size_t recorded_frames,
+                      hal::SteppedClock* schedule_clock, fw::DetectionApp* app) {
   const fw::Scheduler& scheduler = app->scheduler();
   const int detect_task = scheduler.find_task("detect");
   const int motion_task = scheduler.find_task("motion");
   const int track_task = scheduler.find_task("track");
   FrameTimes times;
   const auto frame_limit = static_cast<std::uint32_t>(options.max_frames > 0 ? options.max_frames : 0);
+  const long total_frames = frame_limit > 0 && frame_limit < recorded_frames ? long(frame_limit) : long(recorded_frames);
+  ProgressMeter progress("replay", "frames", total_frames);
   while (!app->end_of_stream() && (frame_limit == 0 || app->counters().frames_captured < frame_limit)) {
     const std::uint32_t runs_before = detect_task >= 0 ? scheduler.task_stats(std::size_t(detect_task)).runs : 0;
     const std::uint32_t frames_before = app->counters().motion_frames;
+    const std::uint32_t captured_before = app->counters().frames_captured;
     const fw::TickResult tick = app->tick();
     schedule_clock->advance_us(period_us);
+    progress.step(long(app->counters().frames_captured - captured_before));
     if (detect_task >= 0 && scheduler.task_stats(std::size_t(detect_task)).runs != runs_before) {
       times.detect_ms.push_back(1e-3 * double(scheduler.task_stats(std::size_t(detect_task)).last_time_us));
       times.frame_ms.push_back(1e-3 * double(tick.tick_time_us));
@@ -200,7 +206,7 @@ bool run_replay(const ReplayOptions& options, ReplaySummary* summary, std::strin
   }
   if (options.report != nullptr) report_startup(config, app, options.report);
   const auto period_us = static_cast<std::int64_t>(1e6 / config.camera_rate_hz + 0.5);
-  summarise_times(run_frames(options, period_us, &schedule_clock, &app), summary);
+  summarise_times(run_frames(options, period_us, camera.frame_count(), &schedule_clock, &app), summary);
   summary->track_rows = sink.track_rows();
   sink.close();
   errno = 0;
