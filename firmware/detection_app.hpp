@@ -129,6 +129,7 @@ class DetectionApp {
   const ExpansionDetector& detector() const { return detector_; }
   const PoolMatAllocator& mat_allocator() const { return mat_allocator_; }
   const MemoryPools& pools() const { return *pools_; }
+  const FramePool& frame_pool() const { return frames_; }
   const char* error() const { return error_; }
 
  private:

@@ -78,6 +78,13 @@ loom_test_binary(loom_integration_tests doctest_main.cpp ${LOOM_INTEGRATION_TEST
 loom_register_integration_shards(loom_integration_tests ${LOOM_INTEGRATION_TEST_SOURCES})
 # Counts heap calls by replacing operator new and malloc: a binary of its own.
 loom_test(loom_memory_tests doctest_main.cpp memory/heap_counter.cpp memory/steady_state_test.cpp)
+# The soak (one simulated hour through the firmware app, heap counted): a
+# measurement tool run by hand or by tests/memory/run_soak.sh, not a ctest
+# (about 15 minutes here); a one-minute soak is a ctest.
+loom_test_binary(loom_soak memory/soak_main.cpp memory/heap_counter.cpp)
+add_test(NAME loom_soak_one_minute COMMAND loom_soak --minutes 1)
+loom_test_options(loom_soak_one_minute "")
+set_tests_properties(loom_soak_one_minute PROPERTIES SKIP_RETURN_CODE 77)
 
 # The layering rule on the sources (docs/architecture.md): no file under
 # core/ or algo/ includes a higher layer, core/ no OpenCV; and the check's

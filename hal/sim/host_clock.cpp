@@ -13,4 +13,10 @@ std::int64_t HostMonotonicClock::now_us() const {
   return static_cast<std::int64_t>(now.tv_sec) * 1000000 + now.tv_nsec / 1000;
 }
 
+std::int64_t ThreadCpuClock::now_us() const {
+  timespec now{};
+  if (::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now) != 0) return 0;  // as above
+  return static_cast<std::int64_t>(now.tv_sec) * 1000000 + now.tv_nsec / 1000;
+}
+
 }  // namespace loom::hal::sim

@@ -17,41 +17,15 @@
 #include "host_sim/render/approach_scene.hpp"
 #include "tests/support/emulation.hpp"
 #include "tests/support/memory_camera.hpp"
+#include "flight_loop_fixtures.hpp"
 
 namespace {
+using loom::test::CountingObserver;
+using loom::test::CountingSink;
+using loom::test::LoopingIntruder;
 
-class CountingObserver final : public loom::ForeignCallObserver {
- public:
-  void enter() override { loom::test::enter_foreign(); }
-  void leave() override { loom::test::leave_foreign(); }
-};
-
-class CountingSink final : public loom::fw::DetectionSink {
- public:
-  void on_frame(const loom::hal::CameraFrame&, const loom::ExpansionResult& r, loom::hal::VehicleCommand) override {
-    ++frames;
-    obstacles += r.obstacle ? 1 : 0;
-  }
-  int frames = 0, obstacles = 0;
-};
-
-}  // namespace
-
-namespace {
-// Every step-th frame of the rendered approach (real textures when present),
-// w x h, into `camera`; `spec` gets the approach's settings (its rate).
 bool add_approach_frames(int w, int h, int step, loom::test::MemoryCamera* camera, loom::host::ApproachSpec* spec) {
-  spec->width_px = w;
-  spec->height_px = h;
-  spec->textures_dir = std::string(LOOM_DATA_DIR) + "/textures";
-  loom::host::ApproachScene scene;
-  if (!scene.init(*spec, nullptr)) return false;
-  for (int i = 0; i < scene.frame_count(); i += step) {
-    std::vector<std::uint8_t> pixels(std::size_t(w) * h);
-    if (!scene.render(i, loom::MutableGreyImage{pixels.data(), w, h, w}, nullptr)) return false;
-    camera->add_frame(std::move(pixels));
-  }
-  return true;
+  return loom::test::add_approach_frames(w, h, step, LOOM_DATA_DIR, camera, spec);
 }
 }  // namespace
 
@@ -173,28 +147,6 @@ TEST_CASE("the tracker and the obstacle state estimator make no heap allocation 
   CHECK(loom::test::heap_counts().project_calls == 0);
 }
 
-namespace {
-
-// A head-on intruder that comes round again every 8 s, so that the planner
-// plans, checks, commits and reacts over and over during the measurement.
-class LoopingIntruder final : public loom::fw::PlanningObstacleSource {
- public:
-  std::size_t fill(double t_s, const loom::hal::VehicleState&, loom::PredictedObstacle* out,
-                   std::size_t capacity) override {
-    if (capacity < 2) return 0;
-    const double phase_s = t_s - 8.0 * static_cast<int>(t_s / 8.0);
-    out[0] = loom::PredictedObstacle{};
-    out[0].position = loom::NedPoint{static_cast<float>(25.0 - 3.5 * phase_s), 0.2f, -6.0f};
-    out[0].velocity = loom::NedVelocity{-3.5f, 0.0f, 0.0f};
-    out[0].radius_m = 0.4f;
-    out[1] = out[0];  // a crossing one
-    out[1].position = loom::NedPoint{12.0f, static_cast<float>(-14.0 + 2.0 * phase_s), -6.0f};
-    out[1].velocity = loom::NedVelocity{0.0f, 2.0f, 0.0f};
-    return 2;
-  }
-};
-
-}  // namespace
 
 TEST_CASE("after seal, the plan task's execution loop (TreeExpand, checks, commits, reactions) makes no heap allocation") {
   if (!loom::test::heap_hooks_active()) {

@@ -233,14 +233,12 @@ TEST_CASE("tracker: two crossing targets keep their ids through the crossing") {
   auto b_x = [](int k) { return 400.0 - 5.0 * k; };
   std::uint32_t id_a = 0, id_b = 0;
   for (int frame = 0; frame < 60; ++frame) {
-    Frame f;
     const BoundingBox a = box_at(a_x(frame), 200, 20, 20);
     const BoundingBox b = box_at(b_x(frame), 204, 20, 20);
-    if (frame % 2 == 0) {
-      f.boxes = {a, b};
-    } else {
-      f.boxes = {b, a};  // the order of detections carries no identity
-    }
+    // The order of detections carries no identity. (Built at construction:
+    // GCC 12 for armhf warns, wrongly, of a null memmove in an assignment
+    // from an initializer list into an empty vector, and -Werror stops the build.)
+    const Frame f{frame % 2 == 0 ? std::vector<BoundingBox>{a, b} : std::vector<BoundingBox>{b, a}};
     REQUIRE(tracker.step(frame * kDt, f.span(), &out));
     if (frame < 2) continue;
     REQUIRE(out.size() == 2);
