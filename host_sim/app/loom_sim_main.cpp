@@ -16,6 +16,7 @@
 
 #include "host_sim/app/approach_command.hpp"
 #include "host_sim/app/bench.hpp"
+#include "core/edit_distance.hpp"
 #include "host_sim/app/cli_args.hpp"
 #include "host_sim/app/detector_options.hpp"
 #include "host_sim/app/encounters_command.hpp"
@@ -85,6 +86,7 @@ constexpr loom::host::OptionSpec kReplayOptions[] = {
     loom::host::text_option("--out", "the output folder"),
     loom::host::real_option("--fps", 1, 1000, "Hz", "the recording's frame rate"),
     loom::host::flag_option("--no-pictures", "no detection pictures"),
+    loom::host::flag_option("--skip-bad-frames", "replay without the refused frames instead of failing"),
 };
 constexpr loom::host::OptionSpec kBenchOptions[] = {
     loom::host::text_option("--data", "the data folder"),
@@ -180,7 +182,19 @@ int main(int argc, char** argv) {
     options.synthetic_frames = args.get_int("--frames", options.synthetic_frames);
     return loom::host::run_bench(options);
   }
-  std::fprintf(stderr, "loom_sim: unknown command '%s'\n", command);
-  usage();
+  // The nearest command's name, when it is close (a typo), as for options.
+  static const char* const kCommands[] = {"detect-demo", "replay", "approach", "campaign", "encounters", "fly",
+                                          "intruders", "frontal-eval", "motion-eval", "sitl", "state-eval", "bench"};
+  const char* nearest = nullptr;
+  int nearest_distance = 3;  // at most two edits away
+  for (const char* name : kCommands) {
+    const int d = loom::edit_distance(command, name);
+    if (d < nearest_distance) nearest = name, nearest_distance = d;
+  }
+  if (nearest != nullptr) {
+    std::fprintf(stderr, "loom_sim: unknown command '%s' (did you mean %s?)\n", command, nearest);
+  } else {
+    std::fprintf(stderr, "loom_sim: unknown command '%s'; loom_sim --help lists the commands\n", command);
+  }
   return 2;
 }
