@@ -88,8 +88,10 @@ TEST_CASE("ObjectPool refuses to release a foreign pointer, a misaligned one, or
   Tracked outsider(2);
   CHECK_FALSE(pool.release(&outsider));
   CHECK_FALSE(pool.release(nullptr));
-  // One byte into a slot: inside the storage but not a slot start.
-  auto* inside = reinterpret_cast<Tracked*>(reinterpret_cast<unsigned char*>(a) + 1);
+  // One byte into a slot: inside the storage but not a slot start (made
+  // through an integer: a byte-pointer cast would raise the alignment, which
+  // -Wcast-align refuses on armhf).
+  auto* inside = reinterpret_cast<Tracked*>(reinterpret_cast<std::uintptr_t>(a) + 1);
   CHECK_FALSE(pool.release(inside));
   CHECK(pool.used() == 1);
   CHECK(pool.release(a));
