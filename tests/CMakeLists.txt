@@ -26,7 +26,10 @@ endfunction()
 # that ctest -j spreads the suite over the cores; the long intruder file is
 # two shards. A shard whose filter selects no test case fails (doctest then
 # prints "test cases: 0"), so a renamed test cannot leave its shard empty.
-set(LOOM_QEMU_INTEGRATION_SHARDS replay replay_io_errors gap_timing synthetic_approach dev_data detector_robustness)
+# Under qemu: the recorded camera's file reads and refusals on the target's C
+# library (replay, replay_io_errors) and the real sequences' scores on the
+# target's arithmetic (dev_data, reduced), which must equal the host's.
+set(LOOM_QEMU_INTEGRATION_SHARDS replay replay_io_errors dev_data)
 function(loom_add_shard binary shard labels)
   add_test(NAME ${binary}_${shard} COMMAND ${binary} ${ARGN})
   loom_test_options(${binary}_${shard} "${labels}")

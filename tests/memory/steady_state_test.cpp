@@ -53,10 +53,10 @@ TEST_CASE("after seal, frames through the firmware app make no project heap allo
     return;
   }
   // 200 frames at 640x480 on the host; a reduced run takes 320x240, and
-  // under qemu (30 times slower) 60 of them: enough for the heap-flatness
-  // check over two halves, while the host build counts the full 200.
-  const bool reduced = loom::test::reduced_data_run();
-  const int w = reduced ? 320 : 640, h = reduced ? 240 : 480;
+  // under qemu (10-30 times slower) 60 of them at 160x120: enough for the
+  // heap-flatness check over two halves, while the host build counts the full 200.
+  const bool reduced = loom::test::reduced_data_run(), emulated = loom::test::under_emulation();
+  const int w = emulated ? 160 : reduced ? 320 : 640, h = emulated ? 120 : reduced ? 240 : 480;
   loom::host::ApproachSpec spec;
   loom::test::MemoryCamera camera(w, h, spec.fps);
   REQUIRE(add_approach_frames(w, h, 2, &camera, &spec));
@@ -153,7 +153,9 @@ TEST_CASE("after seal, the plan task's execution loop (TreeExpand, checks, commi
     MESSAGE("skipped: sanitizer build owns malloc, so heap calls cannot be counted here");
     return;
   }
-  const int w = 320, h = 240;
+  // 160x120 under qemu: the plan task's work does not depend on the frame size.
+  const bool emulated = loom::test::under_emulation();
+  const int w = emulated ? 160 : 320, h = emulated ? 120 : 240;
   loom::host::ApproachSpec spec;
   loom::test::MemoryCamera camera(w, h, spec.fps);
   REQUIRE(add_approach_frames(w, h, 4, &camera, &spec));
