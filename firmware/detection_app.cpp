@@ -1,6 +1,7 @@
 // See detection_app.hpp; the timetable is firmware/task_table.hpp.
 #include "firmware/detection_app.hpp"
 
+#include "firmware/deliberate_slowdown.hpp"
 #include "firmware/heap_tuning.hpp"
 
 #include <algorithm>
@@ -226,6 +227,7 @@ void DetectionApp::detect_task(void* self) {
   const hal::CameraFrame& f = app.pending_frame_;
   const ExpansionResult& r =
       app.detector_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, f.source_id);
+  deliberate_slowdown(f.image);  // off (returns at once) unless a test build sets it
   app.have_pending_ = false;
   ++app.results_made_;
   app.done_slot_ = app.pending_slot_;

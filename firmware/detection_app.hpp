@@ -125,6 +125,8 @@ class DetectionApp {
   static int plan_edge_budget(const PlanningConfig& planning);
   void print_memory_map(std::FILE* out) const { pools_->print_memory_map(out); }
   const Scheduler& scheduler() const { return scheduler_; }
+  // Host tools: see each task run (Scheduler::set_task_observer).
+  void set_task_observer(TaskRunObserver* observer) { scheduler_.set_task_observer(observer); }
   const AppCounters& counters() const { return counters_; }
   const ExpansionDetector& detector() const { return detector_; }
   const PoolMatAllocator& mat_allocator() const { return mat_allocator_; }

@@ -104,7 +104,9 @@ void Scheduler::run_task(std::size_t i, std::int64_t late_us) {
   if (late_us > s.max_late_us) s.max_late_us = late_us;
 
   const std::int64_t start_us = duration_timer_.now_us();
+  if (observer_ != nullptr) observer_->before_task(i, task.name);
   task.function(task.context);
+  if (observer_ != nullptr) observer_->after_task(i, task.name);
   const std::int64_t took_us = duration_timer_.now_us() - start_us;
 
   if (s.runs == 0 || took_us < s.min_time_us) s.min_time_us = took_us;

@@ -115,6 +115,17 @@ struct LoopStats {
   }
 };
 
+// Sees each task run, just inside the duration timer's readings: a host
+// tool's instruction counter (loom_sim budget-check, docs/timing-budget.md,
+// "Instruction budgets") or a profiler. The firmware never installs one;
+// the hook keeps tool-specific headers (valgrind's) out of firmware/.
+class TaskRunObserver {
+ public:
+  virtual ~TaskRunObserver() = default;
+  virtual void before_task(std::size_t task_index, const char* task_name) = 0;
+  virtual void after_task(std::size_t task_index, const char* task_name) = 0;
+};
+
 // What one tick did.
 struct TickResult {
   int tasks_run = 0;
@@ -157,6 +168,8 @@ class Scheduler {
   const LoopStats& loop_stats() const { return lifetime_; }    // since init()
   const LoopStats& window_stats() const { return window_; }    // since reset_window()
   void reset_window() { window_ = LoopStats{}; }
+  // Null (the default): no observer. Not owned; must outlive the ticks.
+  void set_task_observer(TaskRunObserver* observer) { observer_ = observer; }
 
  private:
   void run_task(std::size_t i, std::int64_t late_us);
@@ -170,6 +183,7 @@ class Scheduler {
   bool started_ = false;
   LoopStats lifetime_;
   LoopStats window_;
+  TaskRunObserver* observer_ = nullptr;
 };
 
 }  // namespace loom::fw

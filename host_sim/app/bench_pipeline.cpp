@@ -1,8 +1,6 @@
 #include "host_sim/app/bench_pipeline.hpp"
 
-#include <dirent.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <cstdlib>
 
 #include "hal/sim/pgm_io.hpp"
+#include "host_sim/app/temp_folder.hpp"
 #include "host_sim/render/approach_scene.hpp"
 #include "host_sim/replay/replay.hpp"
 
@@ -23,20 +22,10 @@ constexpr int kBenchHeight_px = 480;
 // A temporary recording folder, removed (with its files) when destroyed.
 class TempRecording {
  public:
-  TempRecording() {
-    char pattern[] = "/tmp/loom-bench-XXXXXX";
-    if (::mkdtemp(pattern) != nullptr) dir_ = pattern;
-  }
-  TempRecording(const TempRecording&) = delete;
-  TempRecording& operator=(const TempRecording&) = delete;
-  ~TempRecording() {
-    if (dir_.empty()) return;
-    for (const std::string& sub : {std::string("/rec"), std::string("/out")}) remove_files(dir_ + sub);
-    ::rmdir(dir_.c_str());
-  }
-  bool ok() const { return !dir_.empty(); }
-  std::string recording() const { return dir_ + "/rec"; }
-  std::string out() const { return dir_ + "/out"; }
+  TempRecording() : folder_("loom-bench") {}
+  bool ok() const { return folder_.ok(); }
+  std::string recording() const { return folder_.path() + "/rec"; }
+  std::string out() const { return folder_.path() + "/out"; }
   bool add_frame(int n, const GreyImageView& image) {
     if (frames_ == 0 && ::mkdir(recording().c_str(), 0755) != 0) return false;
     char path[512];
@@ -46,25 +35,7 @@ class TempRecording {
   }
 
  private:
-  static void remove_files(const std::string& dir) {
-    DIR* d = ::opendir(dir.c_str());
-    if (d == nullptr) return;
-    while (const dirent* e = ::readdir(d)) {
-      const std::string name = e->d_name;
-      if (name == "." || name == "..") continue;
-      const std::string path = dir + "/" + name;
-      struct stat st {};
-      if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-        remove_files(path);
-      } else {
-        ::unlink(path.c_str());
-      }
-    }
-    ::closedir(d);
-    ::rmdir(dir.c_str());
-  }
-
-  std::string dir_;
+  TempFolder folder_;
   int frames_ = 0;
 };
 

@@ -4,6 +4,7 @@
 //   loom_sim replay --recording DIR --out OUT [--fps HZ] [--no-pictures] [--skip-bad-frames] [detector options]
 //   loom_sim approach --out DIR [--width --height --fps --speed --start --end --motion ...]
 //   loom_sim bench [--data DIR] [--frames N]
+//   loom_sim budget-check [--frames N] [--update-baseline] [--jobs J] ...
 //   loom_sim encounters --n N --seed S --out OUT [--truth-tracks]
 //   loom_sim frontal-eval --seeds N --seed S --out OUT [--clips-per-kind K] [--width W --height H] [detector options]
 //   loom_sim state-eval --seeds N --seed S --out OUT [--sequences K --class C --no-expansion-cue]
@@ -16,6 +17,7 @@
 
 #include "host_sim/app/approach_command.hpp"
 #include "host_sim/app/bench.hpp"
+#include "host_sim/app/budget_check_command.hpp"
 #include "host_sim/app/cli_args.hpp"
 #include "host_sim/app/detector_options.hpp"
 #include "host_sim/app/encounters_command.hpp"
@@ -30,6 +32,9 @@
 
 #ifndef LOOM_SCENARIO_DIR
 #define LOOM_SCENARIO_DIR "host_sim/scenarios"
+#endif
+#ifndef LOOM_BUDGETS_DIR
+#define LOOM_BUDGETS_DIR "host_sim/budgets"
 #endif
 #ifndef LOOM_DEFAULT_DATA_DIR
 #define LOOM_DEFAULT_DATA_DIR ""
@@ -48,6 +53,10 @@ void usage() {
       "  loom_sim approach --out DIR [--width PX --height PX --fps HZ --speed MPS --start M --end M\n"
       "                    --motion approach|recede|static|lateral|yaw --texture NAME --noise SIGMA --seed N]\n"
       "  loom_sim bench [--data DIR] [--frames N]\n"
+      "  loom_sim budget-check [--frames N (12)] [--budgets FILE] [--baseline FILE] [--update-baseline]\n"
+      "                        [--valgrind PATH (/usr/bin/valgrind)] [--jobs J (1)]   instructions per task run\n"
+      "                        under callgrind at 320x240 and 640x480 against host_sim/budgets/; exit 1 when a\n"
+      "                        task is over its budget or >5%% above the baseline (docs/timing-budget.md)\n"
       "  loom_sim intruders --out DIR [--sequences N --frames-per-sequence K --seed S --width PX --height PX\n"
       "                     --static]   moving-object sequences with truth boxes (default 12 x 180, 320x240)\n"
       "  loom_sim motion-eval --recording DIR --out OUT   score OUT/tracks.csv against DIR/truth.csv\n"
@@ -172,6 +181,7 @@ int main(int argc, char** argv) {
   if (std::strcmp(command, "motion-eval") == 0) return loom::host::run_motion_eval_command(args);
   if (std::strcmp(command, "sitl") == 0) return loom::host::run_sitl_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "state-eval") == 0) return loom::host::run_state_eval_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "budget-check") == 0) return loom::host::run_budget_check_command(args, LOOM_BUDGETS_DIR);
   if (std::strcmp(command, "bench") == 0) {
     const std::string bad = args.check({kBenchOptions});
     if (!bad.empty()) return usage_error("bench", bad);
