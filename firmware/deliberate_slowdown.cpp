@@ -11,11 +11,11 @@ namespace loom::fw {
 
 namespace {
 
-// Serial hash steps per percent. detect's mean is about 48 M instructions a
-// run at both 320x240 and 640x480 (it describes the ROI reduced to at most
-// 320 px wide), and one step is about 5 instructions (x86-64, -O2), so
-// 100,000 steps add about 1 % to it at either size (the change budget-check
-// measured is in docs/timing-budget.md, "Instruction budgets").
+// Serial hash steps per unit of the option. One step is about 9
+// instructions (x86-64, -O2, measured by budget-check: N = 10 added 9.0 M
+// instructions to every detect run), and detect's mean is about 45-48 M
+// instructions at both 320x240 and 640x480, so N adds about 2 N % to
+// detect's mean (+19 % and +20 % at N = 10, docs/timing-budget.md).
 constexpr long kSlowdownStepsPerPercent = 100000;
 
 }  // namespace
