@@ -107,8 +107,11 @@ bool run_set(const BudgetWorkloadSpec& spec, const std::string& recording, const
   config.motion_enabled = true;
   config.navigation_enabled = true;
   config.decision_policy = DecisionPolicy::kFull;
+  // CSV rows without pictures: the pictures of flagged frames are a host
+  // replay's (host_sim/replay/detection_picture.hpp); loom_flight's log
+  // task draws none, and the budget is the board's.
   CsvDetectionSink sink;
-  if (!sink.open(out, true, camera.width_px(), camera.height_px(), error)) return false;
+  if (!sink.open(out, false, camera.width_px(), camera.height_px(), error)) return false;
   hal::sim::RecordingAutopilot autopilot;
   autopilot.set_state(path.at(0));
   hal::SteppedClock schedule_clock;
