@@ -10,6 +10,7 @@
 #include "algo/planning/decision.hpp"
 #include "algo/planning/execution_loop.hpp"
 #include "algo/planning/static_obstacle_memory.hpp"
+#include "firmware/fault_monitor.hpp"
 #include "firmware/planning_obstacles.hpp"
 #include "algo/motion/motion_detector.hpp"
 #include "algo/tracking/multi_target_tracker.hpp"
@@ -58,6 +59,9 @@ struct AppConfig {
   std::int64_t tick_budget_us = 0;
   // A detection older than this means perception has stalled: hover (safe reaction).
   double max_detection_age_s = 0.5;
+  // The fault state machine's confirm and clear times, the frame and state
+  // checks and the land rate (firmware/fault_monitor.hpp, docs/faults.md).
+  FaultMonitorConfig faults{};
   // The decision re-sends its command at this rate even when unchanged.
   double command_refresh_hz = 2.0;
   // Closed-loop navigation: when enabled, decide flies the loaded

@@ -131,13 +131,28 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
   Task table[kTaskCount];
   for (std::size_t i = 0; i < kTaskCount; ++i) {
     const TaskRow& row = kTaskTable[i];
+    if (row.id == TaskId::kDetect) detect_row_ = i;
     table[i] = Task{task_function(row.id), this, row.name, config_.camera_rate_hz / row.frames_per_run,
                     row.budget_us, row.priority};
   }
   const TableCheck check = scheduler_.init(table);
   if (!check.ok()) return fail(to_string(check.error));
+  fault_monitor_ = FaultMonitor(config_.faults);
   pools_->seal();
   return true;
+}
+
+int DetectionApp::hold_frame_slots(int count) {
+  int taken = 0;
+  while (taken < count && held_slot_count_ < cap::kFramePoolSlots && frames_.available() > 0) {
+    held_slots_[held_slot_count_++] = frames_.acquire().data;
+    ++taken;
+  }
+  return taken;
+}
+
+void DetectionApp::release_held_frame_slots() {
+  while (held_slot_count_ > 0) frames_.release(held_slots_[--held_slot_count_]);
 }
 
 // The execution loop with its tree and trajectories, in a region of its
@@ -186,6 +201,7 @@ void DetectionApp::capture_task(void* self) {
   const MutableGreyImage slot = app.frames_.acquire();
   if (slot.data == nullptr) {
     ++app.counters_.frames_dropped_busy;
+    app.symptoms_.pool_exhausted = true;
     return;
   }
   hal::CameraFrame frame;
@@ -198,6 +214,7 @@ void DetectionApp::capture_task(void* self) {
         const std::int64_t lost = frame.capture_index - app.last_capture_index_ - 1;
         frame.frames_dropped_before = lost > 0xFFFFFFFFll ? 0xFFFFFFFFu : static_cast<std::uint32_t>(lost);
         app.counters_.frames_lost += frame.frames_dropped_before;
+        app.symptoms_.frames_lost += frame.frames_dropped_before;
         ++app.counters_.capture_gaps;
       } else if (frame.capture_index <= app.last_capture_index_) {
         ++app.counters_.capture_index_resets;
@@ -224,13 +241,24 @@ void DetectionApp::detect_task(void* self) {
     app.have_motion_ = false;
   }
   const hal::CameraFrame& f = app.pending_frame_;
-  const ExpansionResult& r =
-      app.detector_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, f.source_id);
   app.have_pending_ = false;
-  ++app.results_made_;
   app.done_slot_ = app.pending_slot_;
   app.done_frame_ = f;
   app.have_done_ = true;
+  // Dark, saturated and garbled frames never reach the detector: it would
+  // measure the noise. They do not refresh the detection time either, so
+  // a run of them also ends in the stale hover. A frame of the wrong size
+  // goes on to the detector, which refuses it (ExpansionSkip::kBadFrame).
+  app.assess_frame(f.image);
+  const FrameVerdict verdict = app.symptoms_.verdict;
+  app.done_usable_ = verdict == FrameVerdict::kUsable || verdict == FrameVerdict::kWrongSize;
+  if (!app.done_usable_) {
+    ++app.counters_.unusable_frames;
+    return;
+  }
+  const ExpansionResult& r =
+      app.detector_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, f.source_id);
+  ++app.results_made_;
   if (r.skip != ExpansionSkip::kBadFrame) app.last_detection_s_ = app.now_s();
   if (r.skip == ExpansionSkip::kNone) ++app.counters_.frames_evaluated;
   if (r.obstacle) ++app.counters_.obstacle_frames;
@@ -241,7 +269,7 @@ void DetectionApp::detect_task(void* self) {
 // (still in its slot until log releases it).
 void DetectionApp::motion_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
-  if (!app.config_.motion_enabled || !app.have_done_ || app.have_motion_) return;
+  if (!app.config_.motion_enabled || !app.have_done_ || app.have_motion_ || !app.done_usable_) return;
   const hal::CameraFrame& f = app.done_frame_;
   app.motion_status_ =
       app.motion_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, &app.motion_detections_, nullptr,
@@ -363,21 +391,25 @@ void DetectionApp::decide_task(void* self) {
   const bool stale = now - app.last_detection_s_ > app.config_.max_detection_age_s;
   app.decided_state_ = state;
   app.perception_stale_ = stale;
+  const FaultReaction reaction = app.step_fault_monitor(now, stale, state.valid, state);
   if (app.config_.navigation_enabled) {
-    app.navigate(now, stale, state, state.valid);
+    app.navigate(now, stale, reaction, state, state.valid);
     return;
   }
+  // Without navigation the autopilot flies the mission: every reaction
+  // from hold up is its hover (the HAL has no land command).
   hal::VehicleCommand command = hal::VehicleCommand::kContinueMission;
   if (stale) {
     command = hal::VehicleCommand::kHover;
     ++app.counters_.stale_hovers;
-  } else if (r.obstacle || r.hover) {
+  } else if (r.obstacle || r.hover || reaction >= FaultReaction::kHold) {
     command = hal::VehicleCommand::kHover;
   }
   const bool changed = command != app.last_command_;
   const bool refresh_due = now - app.last_command_s_ >= 1.0 / app.config_.command_refresh_hz;
   if (!changed && !refresh_due) return;
-  if (!app.autopilot_->send_command(app.schedule_clock_.now_us(), command)) {
+  app.last_send_refused_ = !app.autopilot_->send_command(app.schedule_clock_.now_us(), command);
+  if (app.last_send_refused_) {
     ++app.counters_.commands_refused;  // tried again next tick: the change is still pending
     return;
   }
@@ -389,7 +421,12 @@ void DetectionApp::decide_task(void* self) {
 // Closed loop: one navigator step, one velocity setpoint (every tick: an
 // offboard link expects a steady stream, PX4 leaves offboard below 2 Hz).
 // Without a usable state the navigator holds (zero velocity).
-void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& state, bool state_ok) {
+// A fault's reaction from hold up stops the navigator as stale perception
+// does (kStaleHold, zero velocity, the decision's hover branch); kLand then
+// descends at the configured rate with no horizontal velocity.
+void DetectionApp::navigate(double now, bool stale, FaultReaction reaction, const hal::VehicleState& state,
+                            bool state_ok) {
+  const bool stop = stale || reaction >= FaultReaction::kHold;
   NavigatorInput in;
   in.t_s = now;
   in.state_valid = state_ok;
@@ -398,7 +435,7 @@ void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& sta
   in.roll_rad = state.roll_rad;
   in.pitch_rad = state.pitch_rad;
   in.yaw_rad = state.yaw_rad;
-  in.perception_stale = stale;
+  in.perception_stale = stop;
   const DecisionBranches branches = branches_for(config_.decision_policy);
   // Without the free-zone branch the navigator flies the mission only: it
   // is not shown the detector's results.
@@ -409,7 +446,7 @@ void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& sta
   const NavigatorOutput out = navigator_.step(in);
   DecisionInput d;
   d.hover_condition = detector_.last().hover;
-  d.perception_stale = stale;
+  d.perception_stale = stop;
   d.planner = have_plan_output_ ? &plan_output_ : nullptr;
   d.navigator = &out;
   last_decision_ = decide(d, branches);
@@ -422,12 +459,60 @@ void DetectionApp::navigate(double now, bool stale, const hal::VehicleState& sta
   setpoint.velocity_ned_mps[1] = last_decision_.velocity.vy_mps;
   setpoint.velocity_ned_mps[2] = last_decision_.velocity.vz_mps;
   setpoint.yaw_rate_radps = last_decision_.yaw_rate_radps;
-  if (autopilot_->send_velocity(schedule_clock_.now_us(), setpoint)) {
+  if (reaction == FaultReaction::kLand) {
+    setpoint = hal::VelocitySetpoint{};
+    setpoint.velocity_ned_mps[2] = static_cast<float>(config_.faults.land_descent_mps);
+  }
+  last_setpoint_ = setpoint;
+  last_send_refused_ = !autopilot_->send_velocity(schedule_clock_.now_us(), setpoint);
+  if (!last_send_refused_) {
     ++counters_.setpoints_sent;
   } else {
     ++counters_.setpoints_refused;
   }
   if (sink_ != nullptr) sink_->on_navigation(schedule_clock_.now_us(), out);
+}
+
+// The frame's statistics, its verdict and whether it repeats the last one
+// byte for byte (firmware/frame_health.hpp), for the fault monitor.
+void DetectionApp::assess_frame(const GreyImageView& image) {
+  const FrameHealthConfig& health = config_.faults.frame;
+  const std::uint64_t previous_hash = last_frame_stats_.hash;
+  last_frame_stats_ = measure_frame(image, health.sample_step_px);
+  const bool wrong_size = image.width_px != config_.width_px || image.height_px != config_.height_px;
+  symptoms_.new_frame = true;
+  symptoms_.verdict = wrong_size ? FrameVerdict::kWrongSize : classify_frame(last_frame_stats_, health);
+  symptoms_.frame_repeated = have_frame_hash_ && !wrong_size && last_frame_stats_.hash == previous_hash;
+  have_frame_hash_ = !wrong_size;
+}
+
+// The symptoms of this tick into the fault state machine; the reaction in
+// force out (docs/faults.md). State checks: a usable state is compared with
+// the last one (state_jump.hpp); no usable state after one was had, with
+// the link up, is an invalid state (a NaN or inf the autopilot reports).
+FaultReaction DetectionApp::step_fault_monitor(double now, bool stale, bool state_ok, const hal::VehicleState& state) {
+  FaultSymptoms& s = symptoms_;
+  s.t_s = now;
+  s.perception_stale = stale;
+  const std::uint32_t overruns = scheduler_.task_stats(detect_row_).overruns;
+  s.detect_ran = s.new_frame && done_usable_;
+  s.detect_overran = overruns != detect_overruns_seen_;
+  detect_overruns_seen_ = overruns;
+  s.link_down = autopilot_->link_status() == hal::LinkStatus::kDown || last_send_refused_;
+  if (state_ok) {
+    s.state_jump = had_state_ && state_jumped(last_state_, state, now - last_state_s_, config_.faults.state_jump);
+    last_state_ = state;
+    last_state_s_ = now;
+    had_state_ = true;
+  } else {
+    s.state_invalid = had_state_ && !s.link_down;
+  }
+  last_fault_step_ = fault_monitor_.step(s);
+  for (int k = 0; k < kFaultKindCount; ++k)
+    if (last_fault_step_.raised & (1u << k)) ++counters_.fault_onsets[k];
+  ++counters_.fault_reaction_steps[static_cast<int>(last_fault_step_.reaction)];
+  s = FaultSymptoms{};
+  return last_fault_step_.reaction;
 }
 
 void DetectionApp::log_task(void* self) {

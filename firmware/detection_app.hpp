@@ -65,6 +65,11 @@ struct AppCounters {
   std::uint32_t plan_runs = 0;           // execution-loop steps (plan task)
   std::uint32_t plan_invalid_states = 0; // plan task runs without a usable state (skipped)
   std::uint32_t decisions[kDecisionSourceCount] = {};  // decide steps per DecisionSource (hover .. mission)
+  // Frames refused before the detector: dark, saturated or garbled
+  // (firmware/frame_health.hpp). Repeated frames are still detected on.
+  std::uint32_t unusable_frames = 0;
+  std::uint32_t fault_onsets[kFaultKindCount] = {};    // per FaultKind (firmware/fault_monitor.hpp)
+  std::uint32_t fault_reaction_steps[6] = {};          // decide steps per FaultReaction in force (none .. land)
 };
 
 class DetectionApp {
@@ -112,6 +117,21 @@ class DetectionApp {
   const MultiTargetTracker& tracker() const { return tracker_; }
   const MotionDetector& motion_detector() const { return motion_; }
 
+  // The fault state machine (docs/faults.md): its faults, their onsets and
+  // the reaction in force; what its last step raised and cleared; the
+  // statistics of the last frame detect took; the setpoint the last decide
+  // step sent (navigation on), the reaction applied.
+  const FaultMonitor& fault_monitor() const { return fault_monitor_; }
+  const FaultStep& last_fault_step() const { return last_fault_step_; }
+  const FrameStats& last_frame_stats() const { return last_frame_stats_; }
+  const hal::VelocitySetpoint& last_setpoint() const { return last_setpoint_; }
+  // Fault injection (the simulation, the tests): takes up to `count` free
+  // frame slots out of the pool, as a sink that keeps frames would; capture
+  // then finds none (counted in FramePool::exhausted_count()). Answers how
+  // many were taken. release_held_frame_slots() gives them all back.
+  int hold_frame_slots(int count);
+  void release_held_frame_slots();
+
   // One pass of the task table; the tick lasts one camera period.
   TickResult tick();
   bool end_of_stream() const { return end_of_stream_; }
@@ -141,7 +161,9 @@ class DetectionApp {
   static void decide_task(void* self);
   static void log_task(void* self);
   void step_obstacle_states();
-  void navigate(double now, bool stale, const hal::VehicleState& state, bool state_ok);
+  void navigate(double now, bool stale, FaultReaction reaction, const hal::VehicleState& state, bool state_ok);
+  void assess_frame(const GreyImageView& image);
+  FaultReaction step_fault_monitor(double now, bool stale, bool state_ok, const hal::VehicleState& state);
   bool fail(const char* message);
   bool init_planner();
   double now_s() const;
@@ -199,6 +221,23 @@ class DetectionApp {
   hal::VehicleState decided_state_{};
   bool perception_stale_ = true;  // until a decide step has run
   std::int64_t last_capture_index_ = -1;  // of the last delivered frame; -1: none or unknown
+
+  // The fault state machine and what it is shown (docs/faults.md).
+  FaultMonitor fault_monitor_;
+  FaultStep last_fault_step_{};
+  FaultSymptoms symptoms_{};           // gathered by capture and detect, stepped by decide
+  FrameStats last_frame_stats_{};
+  bool have_frame_hash_ = false;
+  bool done_usable_ = true;            // the done frame went through the detector
+  hal::VehicleState last_state_{};     // the last usable state, for the jump check
+  double last_state_s_ = -1.0;
+  bool had_state_ = false;
+  bool last_send_refused_ = false;
+  std::size_t detect_row_ = 0;         // the scheduler's row of detect
+  std::uint32_t detect_overruns_seen_ = 0;
+  hal::VelocitySetpoint last_setpoint_{};
+  std::uint8_t* held_slots_[cap::kFramePoolSlots] = {};
+  int held_slot_count_ = 0;
 
   hal::VehicleCommand last_command_ = hal::VehicleCommand::kContinueMission;
   double last_command_s_ = -1e9;

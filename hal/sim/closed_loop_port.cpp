@@ -28,20 +28,35 @@ bool SimAutopilot::read_state(hal::VehicleState* out) {
   return link_.read_state(out);
 }
 
+void SimAutopilot::accepted(std::int64_t t_us) {
+  last_accepted_us_ = t_us;
+  failsafe_active_ = false;
+}
+
+void SimAutopilot::poll(std::int64_t now_us) {
+  if (failsafe_active_ || last_accepted_us_ < 0 || now_us - last_accepted_us_ < failsafe_timeout_us_) return;
+  failsafe_active_ = true;
+  ++failsafes_;
+  vehicle_.apply_command(hal::VehicleCommand::kHover);
+}
+
 bool SimAutopilot::send_attitude(std::int64_t t_us, const hal::AttitudeSetpoint& setpoint) {
   if (!link_.send_attitude(t_us, setpoint)) return false;
+  accepted(t_us);
   vehicle_.apply_attitude(setpoint);
   return true;
 }
 
 bool SimAutopilot::send_velocity(std::int64_t t_us, const hal::VelocitySetpoint& setpoint) {
   if (!link_.send_velocity(t_us, setpoint)) return false;
+  accepted(t_us);
   vehicle_.apply_velocity(setpoint);
   return true;
 }
 
 bool SimAutopilot::send_command(std::int64_t t_us, hal::VehicleCommand command) {
   if (!link_.send_command(t_us, command)) return false;
+  accepted(t_us);
   vehicle_.apply_command(command);
   return true;
 }

@@ -9,7 +9,10 @@
 //
 // SimAutopilot validates like a flight controller (RecordingAutopilot: NaN
 // states are not handed out, NaN setpoints are refused, both counted; a
-// link set down refuses everything) and forwards what it accepts.
+// link set down refuses everything) and forwards what it accepts. Its
+// poll() plays the autopilot's own failsafe when setpoints stop: PX4's
+// offboard loss (COM_OF_LOSS_T = 1.0 s, then Position: a hold; docs/sitl.md)
+// by default, ArduPilot's GUID_TIMEOUT (3 s, a stop) with set_failsafe_timeout_s(3).
 #pragma once
 #include <cstdint>
 
@@ -65,14 +68,28 @@ class SimAutopilot final : public hal::Autopilot {
   bool send_velocity(std::int64_t t_us, const hal::VelocitySetpoint& setpoint) override;
   bool send_command(std::int64_t t_us, hal::VehicleCommand command) override;
   hal::LinkStatus link_status() const override { return link_.link_status(); }
+  // No setpoint accepted for the failsafe timeout since the last one: the
+  // vehicle is told to hold (SimVehicle::apply_command(kHover)) once, and
+  // holds until the next accepted setpoint (the simulator has no mode
+  // switch; PX4 itself waits for OFFBOARD to be asked for again).
+  void poll(std::int64_t now_us) override;
 
   void set_link_status(hal::LinkStatus status) { link_.set_link_status(status); }
+  void set_failsafe_timeout_s(double timeout_s) { failsafe_timeout_us_ = static_cast<std::int64_t>(timeout_s * 1e6); }
+  bool failsafe_active() const { return failsafe_active_; }
+  std::uint32_t failsafes() const { return failsafes_; }
   // The validating recorder (its log holds the first cap::kMaxCommandLogEntries sends).
   const RecordingAutopilot& link() const { return link_; }
 
  private:
+  void accepted(std::int64_t t_us);
+
   SimVehicle& vehicle_;
   RecordingAutopilot link_;
+  std::int64_t failsafe_timeout_us_ = 1000000;  // PX4 COM_OF_LOSS_T
+  std::int64_t last_accepted_us_ = -1;          // none yet: no failsafe before the first setpoint
+  bool failsafe_active_ = false;
+  std::uint32_t failsafes_ = 0;
 };
 
 }  // namespace loom::hal::sim

@@ -58,6 +58,13 @@ std::string CliArgs::get(const char* name, const char* fallback) const {
   return fallback;
 }
 
+std::vector<std::string> CliArgs::get_all(const char* name) const {
+  std::vector<std::string> values;
+  for (int i = first_; i + 1 < argc_; ++i)
+    if (std::strcmp(argv_[i], name) == 0) values.emplace_back(argv_[++i]);
+  return values;
+}
+
 double CliArgs::get_double(const char* name, double fallback) const {
   const std::string s = get(name, "");
   double v = 0.0;

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 namespace loom::host {
 
@@ -59,6 +60,8 @@ class CliArgs {
   double get_double(const char* name, double fallback) const;
   // The value of a checked kInteger option (its range bounds it to an int).
   int get_int(const char* name, int fallback) const;
+  // Every value of a repeatable option, in command-line order.
+  std::vector<std::string> get_all(const char* name) const;
   // "" when every argument is a declared option with a valid value, else
   // the first problem in the user's terms.
   std::string check(std::initializer_list<OptionTable> tables) const;

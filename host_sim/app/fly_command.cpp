@@ -43,6 +43,7 @@ bool write_flight_records(const std::string& out_dir, const Scenario& scenario, 
   for (const std::string& line : result.events) std::fprintf(log.get(), "%s\n", line.c_str());
   std::fprintf(log.get(), "end=%s success=%d duration_s=%.2f frames=%d false_alarm_frames=%d\n", to_string(result.end),
                result.success ? 1 : 0, result.duration_s, result.frames, result.false_alarm_frames);
+  std::fprintf(log.get(), "%s\n", fault_summary(result.app_counters, result.autopilot_failsafes).c_str());
   if (!log.close(error)) return false;
 
   OutputFile budget;
@@ -78,6 +79,7 @@ int run_fly_command(const CliArgs& args, const std::string& default_data_dir) {
       text_option("--data", "the data folder"),
       flag_option("--quiet", "no event log on stdout"),
       text_option("--policy", "straight, reactive_only, free_zone_only or full"),
+      text_option("--fault", "KIND@T[:DURATION], repeatable: a fault injected at T s (docs/faults.md)"),
   };
   const std::string bad = args.check({kOptions});
   if (!bad.empty()) {
@@ -110,6 +112,14 @@ int run_fly_command(const CliArgs& args, const std::string& default_data_dir) {
     options.textures_dir.clear();
   }
   options.event_log = args.has("--quiet") ? nullptr : stdout;
+  for (const std::string& text : args.get_all("--fault")) {
+    FaultInjection injection;
+    if (!parse_fault_injection(text, &injection, &error)) {
+      std::fprintf(stderr, "loom_sim fly: %s\n", error.c_str());
+      return 2;
+    }
+    options.faults.push_back(injection);
+  }
   // --policy: which branches of the one decision module fly (algo/planning/decision.hpp).
   if (args.has("--policy")) {
     if (!parse_decision_policy(args.get("--policy", "").c_str(), &options.app.decision_policy)) {
@@ -133,6 +143,7 @@ int run_fly_command(const CliArgs& args, const std::string& default_data_dir) {
     return 1;
   }
   print_task_times(result, stdout);
+  std::printf("%s\n", fault_summary(result.app_counters, result.autopilot_failsafes).c_str());
   const double sim_fps = result.frames / std::max(1e-9, result.render_wall_s + result.app_wall_s);
   std::printf("RESULT: %s, %s after %.1f s (%d frames, %.0f simulated frames/s); records in %s\n",
               result.success ? "success" : "failure", to_string(result.end), result.duration_s, result.frames,

@@ -19,6 +19,7 @@
 #include "host_sim/app/cli_args.hpp"
 #include "host_sim/app/detector_options.hpp"
 #include "host_sim/app/encounters_command.hpp"
+#include "host_sim/app/fault_campaign_command.hpp"
 #include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/intruders_command.hpp"
 #include "host_sim/app/motion_eval_command.hpp"
@@ -55,6 +56,9 @@ void usage() {
       "  loom_sim encounters --n N --seed S --out OUT [--truth-tracks] [--jobs J]   moving intruders, four\n"
       "                      policies compared (docs/closed-loop.md, \"Encounters\")\n"
       "  loom_sim fly --scenario FILE --out OUT [--seed S] [--textures DIR] [--quiet] [--policy straight|reactive_only|free_zone_only|full]\n"
+      "               [--fault KIND@T[:DURATION]]...   faults injected at T s of simulated time (docs/faults.md)\n"
+      "  loom_sim fault-campaign --injections N --seed S [--jobs J] [--out DIR]   every fault kind N times,\n"
+      "                          its safe state checked against its bound (docs/faults.md)\n"
       "  loom_sim frontal-eval --out OUT [--seeds N (5) --seed S (1) --clips-per-kind K (6) --width PX (320)\n"
       "                        --height PX --fps HZ (30) --jobs J (2) --keep-frames --with-motion]   the frontal\n"
       "                        detector on rendered approach, passing and non-approach clips\n"
@@ -165,6 +169,8 @@ int main(int argc, char** argv) {
   if (std::strcmp(command, "campaign") == 0) return loom::host::run_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "encounters") == 0)
     return loom::host::run_encounters_command(args, LOOM_DEFAULT_DATA_DIR);
+  if (std::strcmp(command, "fault-campaign") == 0)
+    return loom::host::run_fault_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "fly") == 0) return loom::host::run_fly_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "intruders") == 0) return loom::host::run_intruders_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "frontal-eval") == 0)

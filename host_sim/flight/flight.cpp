@@ -10,6 +10,7 @@
 #include "hal/sim/host_clock.hpp"
 #include "host_sim/flight/encounter.hpp"
 #include "host_sim/flight/event_log.hpp"
+#include "host_sim/flight/fault_driver.hpp"
 #include "host_sim/flight/flight_world.hpp"
 #include "host_sim/render/world_renderer.hpp"
 
@@ -30,7 +31,10 @@ class ModelVehicle final : public hal::sim::SimVehicle {
   void apply_command(hal::VehicleCommand command) override {
     if (command == hal::VehicleCommand::kHover) model_.set_velocity(hal::VelocitySetpoint{});
   }
-  hal::VehicleState state() const override { return model_.vehicle_state(); }
+  hal::VehicleState state() const override {
+    return faults != nullptr ? faults->reported_state(model_.vehicle_state()) : model_.vehicle_state();
+  }
+  const FlightFaultDriver* faults = nullptr;  // the state faults, when injected
 
  private:
   QuadrotorModel& model_;
@@ -249,6 +253,8 @@ struct FlightLoop {
   TickTiming timing;
   WorldVec half_body;
   std::uint64_t seed = 0;
+  FlightFaultDriver* faults = nullptr;
+  hal::sim::SimAutopilot* autopilot = nullptr;
   bool was_obstacle = false;
   NavPhase last_phase = NavPhase::kIdle;
 
@@ -314,7 +320,9 @@ bool FlightLoop::run_tick(int tick) {
   render_view(renderer, world, model.state(), t, mix_seed(seed, std::uint64_t(tick)), frames.buffer());
   const double w1 = wall_s();
   sink.events = 0;
+  faults->before_tick(t, std::int64_t(tick) * timing.period_us, &app, autopilot, &log);
   app.tick();
+  faults->after_tick(t, app, *autopilot, &log, result);
   const double w2 = wall_s();
   result->render_wall_s += w1 - w0;
   result->app_wall_s += w2 - w1;
@@ -444,13 +452,16 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
   hal::sim::SimAutopilot autopilot(vehicle);
   PrerenderedFrames frames(scenario.camera.width_px, scenario.camera.height_px);
   hal::SteppedClock schedule_clock;
-  hal::sim::HostMonotonicClock task_timer;
   hal::sim::SimCamera camera(frames, schedule_clock);
+  // Every flight goes through the fault driver (without injections it only
+  // records the fault state machine); the task timer is its own.
+  FlightFaultDriver faults(options.faults, camera, mix_seed(world.seed, 0xFA017));
+  vehicle.faults = &faults;
   FlightSink sink;
-  fw::DetectionApp app(schedule_clock, task_timer);
+  fw::DetectionApp app(schedule_clock, faults.task_timer());
   fw::AppConfig config = flight_app_config(scenario, options.app);
   if (options.keep_motion) config.motion_enabled = options.app.motion_enabled;
-  if (!app.init(config, &camera, &autopilot, &sink)) {
+  if (!app.init(config, &faults.camera(), &autopilot, &sink, &faults)) {
     *error = std::string("start-up failed: ") + app.error();
     return false;
   }
@@ -466,6 +477,8 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
   prepare_outcomes(scenario, world, result);
   FlightLoop loop{scenario, options, world, renderer, model, frames, schedule_clock, sink, app, log, result,
                   tick_timing(scenario, options), half_body(options.vehicle), world.seed};
+  loop.faults = &faults;
+  loop.autopilot = &autopilot;
   for (std::size_t i = 0; i < app.scheduler().task_count(); ++i)
     if (std::string(app.scheduler().task(i).name) == "plan") loop.plan_task_index = int(i);
   for (int tick = 0; tick < loop.timing.max_ticks; ++tick)
@@ -474,6 +487,7 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
   result->success = result->end == FlightEnd::kGoalReached || result->end == FlightEnd::kHoverHeld;
   result->app_counters = app.counters();
   result->nav_counters = app.navigator().counters();
+  result->autopilot_failsafes = autopilot.failsafes();
   if (app.planner() != nullptr) {
     result->planner_counters = app.planner()->counters();
     result->tree_node_capacity = cap::kMaxTreeNodes;

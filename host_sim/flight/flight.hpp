@@ -27,6 +27,7 @@
 #include "firmware/app_config.hpp"
 #include "firmware/detection_app.hpp"
 #include "firmware/scheduler.hpp"
+#include "host_sim/flight/fault_injection.hpp"
 #include "host_sim/flight/quadrotor_model.hpp"
 #include "host_sim/flight/scenario.hpp"
 
@@ -52,6 +53,8 @@ struct FlightOptions {
   bool keep_motion = false;
   // Where to print the app's memory map after start-up (null: nowhere).
   std::FILE* memory_map_out = nullptr;
+  // Faults injected into the simulation port (docs/faults.md, "Injection").
+  std::vector<FaultInjection> faults;
 };
 
 // The planner's model of the simulated vehicle (quadrotor_model.hpp: 12 deg
@@ -125,6 +128,10 @@ struct FlightResult {
   int max_tree_nodes_used = 0;
   int tree_node_capacity = 0;
   ExecutionCounters planner_counters{};
+  // Every tick: the fault state machine's faults, its reaction, the
+  // setpoint sent and the simulated autopilot's failsafe (docs/faults.md).
+  std::vector<FaultTick> fault_ticks;
+  std::uint32_t autopilot_failsafes = 0;
   double render_wall_s = 0.0;  // the simulator's share of the wall time
   double app_wall_s = 0.0;     // the firmware's share
 };

@@ -1,0 +1,60 @@
+// The fault campaign (`loom_sim fault-campaign`, docs/faults.md,
+// "Campaign"): short, cheap closed-loop flights (160x120 at 15 Hz, an
+// empty textured room, a straight path at 2 m/s), each with one fault
+// injected at an onset and for a duration drawn from the seed; per flight,
+// whether the fault's safe state (safe_state_reached) was reached within
+// its bound (injection_bound_s), the time it took, whether the fault
+// cleared after the injection ended, and whether the flight ran to its
+// end without a collision. One control flight without a fault checks that
+// nothing is raised. Host tool (std::vector, threads).
+#pragma once
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "host_sim/flight/fault_injection.hpp"
+#include "host_sim/flight/flight.hpp"
+
+namespace loom::host {
+
+struct FaultCampaignSettings {
+  int injections_per_kind = 50;
+  std::uint32_t seed = 1;
+  int jobs = 2;
+  std::string textures_dir;  // "" = procedural textures
+};
+
+struct FaultFlightRecord {
+  bool control = false;       // the flight without a fault
+  FaultInjection injection;
+  bool flew = false;          // fly_scenario ran (false: it could not start; error says why)
+  std::string error;
+  bool reached = false;       // the safe state within the bound
+  double time_to_safe_s = -1; // from the onset to the first tick in the safe state; -1: never
+  double bound_s = 0.0;
+  bool recovered = false;     // the expected fault was cleared by the end of the flight
+  bool collision = false;
+  std::uint32_t other_faults = 0;  // faults raised besides the expected one (bits), for the log
+  double wall_s = 0.0;
+};
+
+// The scenario text of one campaign flight lasting timeout_s.
+std::string fault_campaign_scenario_text(double timeout_s);
+// The injection of flight `index` (kind index % kInjectedFaultCount), drawn from the seed.
+FaultInjection draw_fault_injection(int index, std::uint32_t seed, double period_s, const fw::AppConfig& app);
+// Judges one flown flight (FlightResult::fault_ticks) against its injection.
+void judge_fault_flight(const FlightResult& result, const fw::AppConfig& app, double period_s,
+                        FaultFlightRecord* record);
+
+// Flies the campaign: N per kind and the control flight; records in order
+// (the control flight last). Answers the wall time.
+double run_fault_campaign(const FaultCampaignSettings& settings, std::vector<FaultFlightRecord>* records);
+// The table per kind; true when every injection reached its safe state in
+// time, no flight failed to fly or collided, and the control flight raised nothing.
+bool print_fault_campaign(const FaultCampaignSettings& settings, const std::vector<FaultFlightRecord>& records,
+                          double wall_s, std::FILE* out);
+bool write_fault_campaign_csv(const std::string& path, const std::vector<FaultFlightRecord>& records,
+                              std::string* error);
+
+}  // namespace loom::host

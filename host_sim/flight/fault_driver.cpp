@@ -1,0 +1,89 @@
+// See fault_driver.hpp.
+#include "host_sim/flight/fault_driver.hpp"
+
+#include <limits>
+
+#include "firmware/task_table.hpp"
+#include "host_sim/flight/flight.hpp"
+
+namespace loom::host {
+
+FlightFaultDriver::FlightFaultDriver(const std::vector<FaultInjection>& injections, hal::Camera& camera,
+                                     std::uint64_t seed)
+    : injections_(injections), was_active_(injections.size(), false), faulty_camera_(camera, seed) {}
+
+bool FlightFaultDriver::active(InjectedFault kind, double t_s) const {
+  for (const FaultInjection& f : injections_)
+    if (f.kind == kind && f.active_at(t_s)) return true;
+  return false;
+}
+
+void FlightFaultDriver::before_tick(double t_s, std::int64_t t_us, fw::DetectionApp* app,
+                                    hal::sim::SimAutopilot* autopilot, EventLog* log) {
+  for (std::size_t i = 0; i < injections_.size(); ++i) {
+    const bool on = injections_[i].active_at(t_s);
+    if (on != was_active_[i]) log->add(t_s, "inject %s %s", to_string(injections_[i].kind), on ? "start" : "end");
+    was_active_[i] = on;
+  }
+  using hal::sim::CameraFault;
+  CameraFault camera_fault = CameraFault::kNone;
+  const std::pair<InjectedFault, CameraFault> camera_kinds[] = {
+      {InjectedFault::kCameraStall, CameraFault::kStall},     {InjectedFault::kFrozenFrame, CameraFault::kFrozen},
+      {InjectedFault::kDroppedFrames, CameraFault::kDrop},    {InjectedFault::kCorruptFrame, CameraFault::kCorrupt},
+      {InjectedFault::kDarkFrames, CameraFault::kDark},       {InjectedFault::kSaturatedFrames, CameraFault::kSaturated}};
+  for (const auto& [kind, fault] : camera_kinds)
+    if (active(kind, t_s)) camera_fault = fault;
+  faulty_camera_.set_fault(camera_fault);
+  autopilot->set_link_status(active(InjectedFault::kLinkLoss, t_s) ? hal::LinkStatus::kDown : hal::LinkStatus::kUp);
+  nan_state_ = active(InjectedFault::kNanState, t_s);
+  state_jump_ = active(InjectedFault::kStateJump, t_s);
+  overrun_active_ = active(InjectedFault::kDetectOverrun, t_s);
+  overrun_added_ = false;
+  const bool hold = active(InjectedFault::kPoolExhaustion, t_s);
+  if (hold && !slots_held_) app->hold_frame_slots(cap::kFramePoolSlots);
+  if (!hold && slots_held_) app->release_held_frame_slots();
+  slots_held_ = hold;
+  // The autopilot runs its own loop: its failsafe sees the time before the tick's sends.
+  autopilot->poll(t_us);
+}
+
+void FlightFaultDriver::enter() {
+  if (!overrun_active_ || overrun_added_) return;
+  overrun_added_ = true;
+  timer_.offset_us += static_cast<std::int64_t>(kInjectedOverrunFactor *
+                                                static_cast<double>(fw::task_row(fw::TaskId::kDetect).budget_us));
+}
+
+hal::VehicleState FlightFaultDriver::reported_state(const hal::VehicleState& truth) const {
+  hal::VehicleState s = truth;
+  if (state_jump_) {
+    s.position_ned_m[1] += static_cast<float>(kInjectedStateJump_m);
+    s.velocity_ned_mps[1] += static_cast<float>(kInjectedStateJump_mps);
+  }
+  if (nan_state_) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int i = 0; i < 3; ++i) s.position_ned_m[i] = s.velocity_ned_mps[i] = nan;
+  }
+  return s;
+}
+
+void FlightFaultDriver::after_tick(double t_s, const fw::DetectionApp& app, const hal::sim::SimAutopilot& autopilot,
+                                   EventLog* log, FlightResult* result) {
+  const fw::FaultStep& step = app.last_fault_step();
+  for (int k = 0; k < fw::kFaultKindCount; ++k) {
+    const auto kind = static_cast<fw::FaultKind>(k);
+    if (step.raised & (1u << k)) log->add(t_s, "fault %s raised reaction=%s", to_string(kind), to_string(step.reaction));
+    if (step.cleared & (1u << k)) log->add(t_s, "fault %s cleared reaction=%s", to_string(kind), to_string(step.reaction));
+  }
+  FaultTick tick;
+  tick.t_s = t_s;
+  tick.active_faults = app.fault_monitor().active_mask();
+  tick.reaction = app.fault_monitor().reaction();
+  for (int i = 0; i < 3; ++i) tick.setpoint_ned_mps[i] = app.last_setpoint().velocity_ned_mps[i];
+  tick.autopilot_failsafe = autopilot.failsafe_active();
+  if (tick.autopilot_failsafe && (result->fault_ticks.empty() || !result->fault_ticks.back().autopilot_failsafe))
+    log->add(t_s, "autopilot failsafe: hold (no setpoint for the offboard-loss timeout)");
+  result->fault_ticks.push_back(tick);
+}
+
+}  // namespace loom::host

@@ -1,0 +1,147 @@
+// See fault_injection.hpp.
+#include "host_sim/flight/fault_injection.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace loom::host {
+
+const char* to_string(InjectedFault kind) {
+  switch (kind) {
+    case InjectedFault::kCameraStall: return "camera_stall";
+    case InjectedFault::kFrozenFrame: return "frozen_frame";
+    case InjectedFault::kDroppedFrames: return "dropped_frames";
+    case InjectedFault::kCorruptFrame: return "corrupt_frame";
+    case InjectedFault::kDarkFrames: return "dark_frames";
+    case InjectedFault::kSaturatedFrames: return "saturated_frames";
+    case InjectedFault::kLinkLoss: return "link_loss";
+    case InjectedFault::kNanState: return "nan_state";
+    case InjectedFault::kStateJump: return "state_jump";
+    case InjectedFault::kDetectOverrun: return "detect_overrun";
+    case InjectedFault::kPoolExhaustion: return "pool_exhaustion";
+  }
+  return "?";
+}
+
+std::string injected_fault_names() {
+  std::string names;
+  for (int k = 0; k < kInjectedFaultCount; ++k) {
+    if (k > 0) names += ", ";
+    names += to_string(static_cast<InjectedFault>(k));
+  }
+  return names;
+}
+
+namespace {
+
+// The whole token as a finite number.
+bool parse_number(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+bool parse_fault_injection(const std::string& text, FaultInjection* out, std::string* error) {
+  const std::string usage = "--fault " + text + ": ";
+  const std::size_t at = text.find('@');
+  if (at == std::string::npos) {
+    *error = usage + "expected KIND@T[:DURATION] (T and DURATION in s), KIND one of " + injected_fault_names();
+    return false;
+  }
+  const std::string name = text.substr(0, at);
+  FaultInjection f;
+  bool known = false;
+  for (int k = 0; k < kInjectedFaultCount && !known; ++k)
+    if (name == to_string(static_cast<InjectedFault>(k))) {
+      f.kind = static_cast<InjectedFault>(k);
+      known = true;
+    }
+  if (!known) {
+    *error = usage + "unknown fault kind '" + name + "'; the kinds are " + injected_fault_names();
+    return false;
+  }
+  const std::string times = text.substr(at + 1);
+  const std::size_t colon = times.find(':');
+  const std::string onset = times.substr(0, colon);
+  if (!parse_number(onset, &f.onset_s) || f.onset_s < 0.0 || f.onset_s > kMaxFaultOnset_s) {
+    *error = usage + "the onset T '" + onset + "' must be a number from 0 to 86400 s of simulated time";
+    return false;
+  }
+  if (colon != std::string::npos) {
+    const std::string duration = times.substr(colon + 1);
+    if (!parse_number(duration, &f.duration_s) || f.duration_s < kMinFaultDuration_s ||
+        f.duration_s > kMaxFaultOnset_s) {
+      *error = usage + "the duration '" + duration + "' must be a number from 0.001 to 86400 s";
+      return false;
+    }
+  }
+  *out = f;
+  return true;
+}
+
+fw::FaultKind expected_fault(InjectedFault kind) {
+  switch (kind) {
+    case InjectedFault::kCameraStall: return fw::FaultKind::kPerceptionStale;
+    case InjectedFault::kFrozenFrame: return fw::FaultKind::kFrozenFrames;
+    case InjectedFault::kDroppedFrames: return fw::FaultKind::kFramesLost;
+    case InjectedFault::kCorruptFrame: return fw::FaultKind::kCorruptFrames;
+    case InjectedFault::kDarkFrames: return fw::FaultKind::kDarkFrames;
+    case InjectedFault::kSaturatedFrames: return fw::FaultKind::kSaturatedFrames;
+    case InjectedFault::kLinkLoss: return fw::FaultKind::kLinkLost;
+    case InjectedFault::kNanState: return fw::FaultKind::kStateInvalid;
+    case InjectedFault::kStateJump: return fw::FaultKind::kStateJump;
+    case InjectedFault::kDetectOverrun: return fw::FaultKind::kDetectOverrun;
+    case InjectedFault::kPoolExhaustion: return fw::FaultKind::kPoolExhausted;
+  }
+  return fw::FaultKind::kPerceptionStale;
+}
+
+double injection_bound_s(const FaultInjection& injection, const fw::AppConfig& app, double period_s) {
+  double bound = fw::reaction_bound_s(expected_fault(injection.kind), app.faults, app.max_detection_age_s, period_s);
+  if (injection.kind == InjectedFault::kDroppedFrames && std::isfinite(injection.duration_s))
+    bound += injection.duration_s;
+  return bound;
+}
+
+}  // namespace loom::host
+
+namespace loom::host {
+
+bool safe_state_reached(const FaultTick& tick, InjectedFault kind, const fw::FaultMonitorConfig& config) {
+  const fw::FaultKind fault = expected_fault(kind);
+  if ((tick.active_faults & (1u << static_cast<int>(fault))) == 0) return false;
+  const fw::FaultReaction reaction = fw::reaction_for(fault);
+  const float* v = tick.setpoint_ned_mps;
+  const bool stopped = v[0] == 0.0f && v[1] == 0.0f;
+  switch (reaction) {
+    case fw::FaultReaction::kAdvisory: return true;
+    case fw::FaultReaction::kHold: return tick.autopilot_failsafe;
+    case fw::FaultReaction::kLand: return stopped && v[2] == static_cast<float>(config.land_descent_mps);
+    default: return stopped && (v[2] == 0.0f || tick.reaction == fw::FaultReaction::kLand);
+  }
+}
+
+}  // namespace loom::host
+
+namespace loom::host {
+
+std::string fault_summary(const fw::AppCounters& c, std::uint32_t autopilot_failsafes) {
+  std::string text = "faults:";
+  for (int k = 0; k < fw::kFaultKindCount; ++k)
+    if (c.fault_onsets[k] > 0)
+      text += std::string(" ") + to_string(static_cast<fw::FaultKind>(k)) + "=" + std::to_string(c.fault_onsets[k]);
+  if (text == "faults:") text += " none";
+  text += " unusable_frames=" + std::to_string(c.unusable_frames) +
+          " autopilot_failsafes=" + std::to_string(autopilot_failsafes) + " reaction_steps";
+  for (int r = 1; r < 6; ++r)
+    text += std::string(" ") + to_string(static_cast<fw::FaultReaction>(r)) + "=" +
+            std::to_string(c.fault_reaction_steps[r]);
+  return text;
+}
+
+}  // namespace loom::host
