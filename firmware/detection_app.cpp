@@ -408,8 +408,7 @@ void DetectionApp::decide_task(void* self) {
   const bool changed = command != app.last_command_;
   const bool refresh_due = now - app.last_command_s_ >= 1.0 / app.config_.command_refresh_hz;
   if (!changed && !refresh_due) return;
-  app.last_send_refused_ = !app.autopilot_->send_command(app.schedule_clock_.now_us(), command);
-  if (app.last_send_refused_) {
+  if (!app.autopilot_->send_command(app.schedule_clock_.now_us(), command)) {
     ++app.counters_.commands_refused;  // tried again next tick: the change is still pending
     return;
   }
@@ -464,8 +463,7 @@ void DetectionApp::navigate(double now, bool stale, FaultReaction reaction, cons
     setpoint.velocity_ned_mps[2] = static_cast<float>(config_.faults.land_descent_mps);
   }
   last_setpoint_ = setpoint;
-  last_send_refused_ = !autopilot_->send_velocity(schedule_clock_.now_us(), setpoint);
-  if (!last_send_refused_) {
+  if (autopilot_->send_velocity(schedule_clock_.now_us(), setpoint)) {
     ++counters_.setpoints_sent;
   } else {
     ++counters_.setpoints_refused;
@@ -498,7 +496,13 @@ FaultReaction DetectionApp::step_fault_monitor(double now, bool stale, bool stat
   s.detect_ran = s.new_frame && done_usable_;
   s.detect_overran = overruns != detect_overruns_seen_;
   detect_overruns_seen_ = overruns;
-  s.link_down = autopilot_->link_status() == hal::LinkStatus::kDown || last_send_refused_;
+  // The driver's own verdict (heartbeats, the simulated link), once the
+  // link has been up: a refused send alone is not a lost link (advisory
+  // mode refuses every setpoint), and before the first heartbeat there is
+  // nothing to lose.
+  const bool down = autopilot_->link_status() == hal::LinkStatus::kDown;
+  had_link_ = had_link_ || !down;
+  s.link_down = had_link_ && down;
   if (state_ok) {
     s.state_jump = had_state_ && state_jumped(last_state_, state, now - last_state_s_, config_.faults.state_jump);
     last_state_ = state;

@@ -232,7 +232,7 @@ class DetectionApp {
   hal::VehicleState last_state_{};     // the last usable state, for the jump check
   double last_state_s_ = -1.0;
   bool had_state_ = false;
-  bool last_send_refused_ = false;
+  bool had_link_ = false;              // the link has been up: a later kDown is a lost link
   std::size_t detect_row_ = 0;         // the scheduler's row of detect
   std::uint32_t detect_overruns_seen_ = 0;
   hal::VelocitySetpoint last_setpoint_{};

@@ -32,7 +32,7 @@ enum class FaultKind : std::uint8_t {
   kPoolExhausted,    // capture found no free frame slot
   kStateInvalid,     // the autopilot's state is rejected (NaN, inf) while the link is up
   kStateJump,        // a state that does not follow from the last by physics (state_jump.hpp)
-  kLinkLost,         // the autopilot link is down or refuses what is sent
+  kLinkLost,         // the autopilot driver reports its link down
 };
 inline constexpr int kFaultKindCount = 11;
 const char* to_string(FaultKind kind);
@@ -94,7 +94,7 @@ struct FaultSymptoms {
   bool detect_ran = false;           // detect processed a frame
   bool detect_overran = false;       // ... over its budget
   bool pool_exhausted = false;       // capture found no free slot
-  bool link_down = false;            // link_status kDown, or a send refused
+  bool link_down = false;            // link_status() kDown
   bool state_invalid = false;        // a state was had before, none usable now, the link up
   bool state_jump = false;
 };

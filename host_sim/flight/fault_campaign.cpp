@@ -114,6 +114,7 @@ double run_fault_campaign(const FaultCampaignSettings& settings, std::vector<Fau
       options.textures_dir = settings.textures_dir;
       options.app = app;
       options.keep_samples = false;
+      options.real_task_timer = false;  // only injected overruns: the table does not depend on the host's load
       if (!rec.control) {
         rec.injection = draw_fault_injection(i, settings.seed, period_s, app);
         options.faults.push_back(rec.injection);

@@ -9,8 +9,10 @@
 namespace loom::host {
 
 FlightFaultDriver::FlightFaultDriver(const std::vector<FaultInjection>& injections, hal::Camera& camera,
-                                     std::uint64_t seed)
-    : injections_(injections), was_active_(injections.size(), false), faulty_camera_(camera, seed) {}
+                                     std::uint64_t seed, bool real_task_time)
+    : injections_(injections), was_active_(injections.size(), false), faulty_camera_(camera, seed) {
+  timer_.real = real_task_time;
+}
 
 bool FlightFaultDriver::active(InjectedFault kind, double t_s) const {
   for (const FaultInjection& f : injections_)

@@ -22,7 +22,11 @@ struct FlightResult;
 class FlightFaultDriver final : public ForeignCallObserver {
  public:
   // `camera` is the flight's SimCamera; the app is given camera() instead.
-  FlightFaultDriver(const std::vector<FaultInjection>& injections, hal::Camera& camera, std::uint64_t seed);
+  // real_task_time false: the task timer counts the injected overruns only
+  // (every task takes 0 us otherwise), so that no overrun of the host's own
+  // makes a fault campaign depend on wall time.
+  FlightFaultDriver(const std::vector<FaultInjection>& injections, hal::Camera& camera, std::uint64_t seed,
+                    bool real_task_time);
 
   hal::Camera& camera() { return faulty_camera_; }
   // The task timer the app's scheduler measures with: the host's
@@ -46,8 +50,9 @@ class FlightFaultDriver final : public ForeignCallObserver {
  private:
   class OffsetTimer final : public hal::Clock {
    public:
-    std::int64_t now_us() const override { return base_.now_us() + offset_us; }
+    std::int64_t now_us() const override { return (real ? base_.now_us() : 0) + offset_us; }
     std::int64_t offset_us = 0;
+    bool real = true;
 
    private:
     hal::sim::HostMonotonicClock base_;

@@ -455,7 +455,7 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
   hal::sim::SimCamera camera(frames, schedule_clock);
   // Every flight goes through the fault driver (without injections it only
   // records the fault state machine); the task timer is its own.
-  FlightFaultDriver faults(options.faults, camera, mix_seed(world.seed, 0xFA017));
+  FlightFaultDriver faults(options.faults, camera, mix_seed(world.seed, 0xFA017), options.real_task_timer);
   vehicle.faults = &faults;
   FlightSink sink;
   fw::DetectionApp app(schedule_clock, faults.task_timer());

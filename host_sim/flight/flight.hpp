@@ -55,6 +55,10 @@ struct FlightOptions {
   std::FILE* memory_map_out = nullptr;
   // Faults injected into the simulation port (docs/faults.md, "Injection").
   std::vector<FaultInjection> faults;
+  // false: task durations are the injected overruns only (the fault
+  // campaign: no overrun of a loaded host is mistaken for an injected one);
+  // the budget report then shows 0 us.
+  bool real_task_timer = true;
 };
 
 // The planner's model of the simulated vehicle (quadrotor_model.hpp: 12 deg

@@ -56,6 +56,7 @@ TEST_CASE("a frozen camera in flight: the event log names the fault and its reac
   FlightOptions options;
   options.textures_dir = textures_dir();
   options.keep_samples = false;
+  options.real_task_timer = false;  // a loaded host's own overruns would raise detect_overrun too
   FaultInjection frozen;
   REQUIRE(parse_fault_injection("frozen_frame@1.5:1.0", &frozen, &error));
   options.faults.push_back(frozen);
