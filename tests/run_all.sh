@@ -6,6 +6,8 @@
 #      and the unit, memory and integration tests again with LOOM_DATA_DIR at
 #      an empty folder (no ../shared: the skips and procedural textures, on
 #      the reduced sets, LOOM_REDUCED_RUN=1)
+#      and loom_sim budget-check: instructions per task under callgrind, the
+#      5 % regression gate against host_sim/budgets/instruction_baseline.csv
 #   3. host-debug (AddressSanitizer + UndefinedBehaviorSanitizer): configure, build, ctest
 #   4. aarch64 cross build, the tests labelled qemu under qemu-user
 #      (toolchains/cross_test.sh; tests/CMakeLists.txt says what the label holds)
@@ -71,6 +73,12 @@ no_shared_dir="$(mktemp -d)"
 stage "host-release: ctest without ../shared" env LOOM_DATA_DIR="$no_shared_dir" LOOM_REDUCED_RUN=1 \
   ctest --preset host-release -j "$jobs" --no-tests=error -R '^loom_(unit|memory|integration)_tests' || true
 rmdir "$no_shared_dir" 2>/dev/null || true
+# Instruction counts per task under callgrind against the committed
+# baseline: more than 5 % above it fails (docs/timing-budget.md, "Instruction
+# budgets"). Over-budget tasks at the Pi 4 figure are reported, not failed:
+# the time budgets of the task table are the host's (same section).
+stage "budget-check (callgrind, 5 % gate)" build/release/bin/loom_sim budget-check --jobs "$jobs" \
+  --budget-report-only || true
 host_preset host-debug
 
 if [[ "${LOOM_SKIP_CROSS:-0}" == "1" ]]; then

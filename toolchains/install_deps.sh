@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs from Debian the build dependencies that are missing, and only those.
 #
-#   toolchains/install_deps.sh           host build: OpenCV, Eigen, doctest, cmake, g++, python3, node and npm
+#   toolchains/install_deps.sh           host build: OpenCV, Eigen, doctest, cmake, g++, python3, node and npm,
+#                                        valgrind, clang and libFuzzer
 #   toolchains/install_deps.sh --cross   also the ARM cross compilers, qemu-user and mmdebstrap
 #
 # Every machine (developer or CI) may start fresh, so the project installs what
@@ -28,7 +29,10 @@ done
 # and with --no-install-recommends nothing else brings it.
 # nodejs and npm: the node-mavlink peer of the MAVLink codec test
 # (tests/interop/run_node_peer.sh; npm installs node-mavlink into the build folder).
-packages=(libopencv-dev libeigen3-dev doctest-dev cmake make g++ python3 nodejs npm)
+# valgrind: loom_sim budget-check counts instructions under callgrind (and
+# its <valgrind/callgrind.h>). clang and libclang-rt-14-dev (libFuzzer's
+# runtime, not pulled in without recommends): the fuzz targets (docs/fuzzing.md).
+packages=(libopencv-dev libeigen3-dev doctest-dev cmake make g++ python3 nodejs npm valgrind clang libclang-rt-14-dev)
 if [[ $want_cross -eq 1 ]]; then
   # file: cross_test.sh checks that the binaries really are for the target.
   packages+=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static mmdebstrap file)
