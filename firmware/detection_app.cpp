@@ -496,7 +496,7 @@ FaultReaction DetectionApp::step_fault_monitor(double now, bool stale, bool stat
   s.perception_stale = stale;
   const std::uint32_t overruns = scheduler_.task_stats(detect_row_).overruns;
   s.detect_ran = s.new_frame && done_usable_;
-  s.detect_overran = overruns != detect_overruns_seen_;
+  s.detect_overran = config_.faults.react_to_overruns && overruns != detect_overruns_seen_;
   detect_overruns_seen_ = overruns;
   // The driver's own verdict (heartbeats, the simulated link), once the
   // link has been up: a refused send alone is not a lost link (advisory

@@ -79,6 +79,12 @@ struct FaultMonitorConfig {
   // falls back to Position (a hold) after COM_OF_LOSS_T = 1.0 s; ArduPilot
   // stops after GUID_TIMEOUT = 3 s. The bound of kLinkLost.
   double autopilot_failsafe_s = 1.0;
+  // Detect overruns as a symptom. On the board (the default) they are the
+  // board's own. The host simulation turns this off unless it injects an
+  // overrun: its task times are the host's, a loaded workstation's
+  // preemption, and a flight must not depend on them (docs/faults.md,
+  // "Detector overrun"; docs/architecture.md, "Determinism").
+  bool react_to_overruns = true;
   FrameHealthConfig frame{};
   StateJumpConfig state_jump{};
 };

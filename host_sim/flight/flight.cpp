@@ -461,6 +461,11 @@ bool fly_scenario(const Scenario& scenario, const FlightOptions& options, Flight
   fw::DetectionApp app(schedule_clock, faults.task_timer());
   fw::AppConfig config = flight_app_config(scenario, options.app);
   if (options.keep_motion) config.motion_enabled = options.app.motion_enabled;
+  // The host's task times are not the board's: only an injected overrun is
+  // a symptom here, so a flight is the same on a loaded machine.
+  config.faults.react_to_overruns = false;
+  for (const FaultInjection& f : options.faults)
+    if (f.kind == InjectedFault::kDetectOverrun) config.faults.react_to_overruns = true;
   if (!app.init(config, &faults.camera(), &autopilot, &sink, &faults)) {
     *error = std::string("start-up failed: ") + app.error();
     return false;
