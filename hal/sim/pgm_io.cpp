@@ -1,5 +1,6 @@
 // See pgm_io.hpp. Netpbm P5: "P5" ws width ws height ws maxval one-ws pixels,
-// with '#' comments allowed in the header.
+// with '#' comments allowed in the header. One header parser and one set
+// of pixel checks serve the file reader and the bytes-in-memory reader.
 #include "hal/sim/pgm_io.hpp"
 
 #include <fcntl.h>
@@ -59,11 +60,14 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' |
 
 // Header bytes come through a small window, refilled as the parser goes,
 // so a comment of any length costs bounded memory; the whole header is
-// bounded by kMaxPgmHeaderBytes.
+// bounded by kMaxPgmHeaderBytes. The window is filled from a file
+// descriptor (read_pgm) or from bytes in memory (parse_pgm): one parser
+// for both.
 class HeaderReader {
  public:
   explicit HeaderReader(int fd) : fd_(fd) {}
-  // The next byte, or -1 at the end of the file, a read error or the limit.
+  HeaderReader(const std::uint8_t* bytes, long size_bytes) : bytes_(bytes), bytes_size_(size_bytes) {}
+  // The next byte, or -1 at the end of the input, a read error or the limit.
   int peek() {
     if (pos_ == length_) {
       if (consumed_ >= kMaxPgmHeaderBytes) {
@@ -71,7 +75,7 @@ class HeaderReader {
         return -1;
       }
       const long want = std::min<long>(kWindowBytes, kMaxPgmHeaderBytes - consumed_);
-      length_ = read_fully(fd_, window_, want);
+      length_ = refill(want);
       pos_ = 0;
       if (length_ < 0) {
         read_error_ = true;
@@ -91,7 +95,16 @@ class HeaderReader {
 
  private:
   static constexpr long kWindowBytes = 512;
-  int fd_;
+  // Up to `want` bytes after the consumed ones into the window; -1 on a read error.
+  long refill(long want) {
+    if (bytes_ == nullptr) return read_fully(fd_, window_, want);
+    const long n = std::max(0L, std::min(want, bytes_size_ - consumed_));
+    if (n > 0) std::memcpy(window_, bytes_ + consumed_, static_cast<std::size_t>(n));
+    return n;
+  }
+  int fd_ = -1;
+  const std::uint8_t* bytes_ = nullptr;
+  long bytes_size_ = 0;
   char window_[kWindowBytes];
   long length_ = 0, pos_ = 0, consumed_ = 0;
   bool too_long_ = false, read_error_ = false;
@@ -151,6 +164,37 @@ PgmError parse_header(HeaderReader* in, PgmInfo* info, PgmDetail* detail) {
     detail->crlf_after_maxval = separator == '\r' && in->peek() == '\n';
   }
   return PgmError::kOk;
+}
+
+// The pixel stage's checks, shared by the file and the memory reader: the
+// image fits the destination, and the input holds exactly width x height
+// bytes after the header (size_bytes: the whole input's size).
+PgmError check_pixel_bytes(const PgmInfo& info, const MutableGreyImage& destination, long size_bytes,
+                           PgmDetail* detail) {
+  if (info.width_px > destination.width_px || info.height_px > destination.height_px ||
+      info.width_px > destination.stride_bytes)
+    return PgmError::kTooLarge;
+  const long expected = long(info.width_px) * info.height_px;
+  detail->found_pixel_bytes = std::max(0L, size_bytes - info.data_offset_bytes);
+  if (detail->found_pixel_bytes < expected) return PgmError::kTruncated;
+  if (detail->found_pixel_bytes > expected) return PgmError::kTrailingBytes;
+  return PgmError::kOk;
+}
+
+// Values above maxval are clipped to it, then maxval is stretched to 255;
+// the destination takes the image's size.
+void finish_pixels(const PgmInfo& info, MutableGreyImage* destination) {
+  if (info.max_value != 255) {  // rescale to the full 8-bit range
+    for (int y = 0; y < info.height_px; ++y) {
+      std::uint8_t* row = destination->data + long(y) * destination->stride_bytes;
+      for (int x = 0; x < info.width_px; ++x) {
+        const int v = row[x] > info.max_value ? info.max_value : row[x];
+        row[x] = static_cast<std::uint8_t>((v * 255 + info.max_value / 2) / info.max_value);
+      }
+    }
+  }
+  destination->width_px = info.width_px;
+  destination->height_px = info.height_px;
 }
 
 const char* file_type_of(mode_t mode) {
@@ -248,13 +292,9 @@ PgmError read_pgm(const char* path, MutableGreyImage* destination, PgmDetail* de
   PgmInfo info;
   const PgmError header_error = read_header(path, &fd, &info, &size_bytes, detail);
   if (header_error != PgmError::kOk) return header_error;
-  if (info.width_px > destination->width_px || info.height_px > destination->height_px ||
-      info.width_px > destination->stride_bytes)
-    return PgmError::kTooLarge;
+  const PgmError size_error = check_pixel_bytes(info, *destination, size_bytes, detail);
+  if (size_error != PgmError::kOk) return size_error;
   const long expected = long(info.width_px) * info.height_px;
-  detail->found_pixel_bytes = std::max(0L, size_bytes - info.data_offset_bytes);
-  if (detail->found_pixel_bytes < expected) return PgmError::kTruncated;
-  if (detail->found_pixel_bytes > expected) return PgmError::kTrailingBytes;
   if (::lseek(fd.get(), info.data_offset_bytes, SEEK_SET) != info.data_offset_bytes)
     return PgmError::kTruncated;
   // The file may still change under us: the reads are checked too.
@@ -279,17 +319,30 @@ PgmError read_pgm(const char* path, MutableGreyImage* destination, PgmDetail* de
     detail->found_pixel_bytes = expected + 1;
     return PgmError::kTrailingBytes;
   }
-  if (info.max_value != 255) {  // rescale to the full 8-bit range
-    for (int y = 0; y < info.height_px; ++y) {
-      std::uint8_t* row = destination->data + long(y) * stride;
-      for (int x = 0; x < info.width_px; ++x) {
-        const int v = row[x] > info.max_value ? info.max_value : row[x];
-        row[x] = static_cast<std::uint8_t>((v * 255 + info.max_value / 2) / info.max_value);
-      }
-    }
-  }
-  destination->width_px = info.width_px;
-  destination->height_px = info.height_px;
+  finish_pixels(info, destination);
+  return PgmError::kOk;
+}
+
+PgmError parse_pgm_info(const std::uint8_t* bytes, long size_bytes, PgmInfo* info, PgmDetail* detail) {
+  if (bytes == nullptr || size_bytes < 0) size_bytes = 0;
+  HeaderReader in(bytes, size_bytes);
+  return parse_header(&in, info, detail);
+}
+
+PgmError parse_pgm(const std::uint8_t* bytes, long size_bytes, MutableGreyImage* destination, PgmDetail* detail) {
+  if (destination == nullptr || destination->data == nullptr) return PgmError::kTooLarge;  // no room at all
+  PgmDetail local;
+  if (detail == nullptr) detail = &local;
+  if (bytes == nullptr || size_bytes < 0) size_bytes = 0;
+  PgmInfo info;
+  const PgmError header_error = parse_pgm_info(bytes, size_bytes, &info, detail);
+  if (header_error != PgmError::kOk) return header_error;
+  const PgmError size_error = check_pixel_bytes(info, *destination, size_bytes, detail);
+  if (size_error != PgmError::kOk) return size_error;
+  for (int y = 0; y < info.height_px; ++y)
+    std::memcpy(destination->data + long(y) * destination->stride_bytes,
+                bytes + info.data_offset_bytes + long(y) * info.width_px, static_cast<std::size_t>(info.width_px));
+  finish_pixels(info, destination);
   return PgmError::kOk;
 }
 

@@ -58,6 +58,15 @@ PgmError read_pgm_info(const char* path, PgmInfo* info, PgmDetail* detail = null
 // `detail` (optional) receives what read_pgm found wrong.
 PgmError read_pgm(const char* path, MutableGreyImage* destination, PgmDetail* detail = nullptr);
 
+// The same parser over a whole file's content in memory (no file system,
+// no heap): the same header rules, sizes and errors as read_pgm_info and
+// read_pgm, which share its code. `bytes` may be null when size_bytes is 0.
+// Used by the fuzz target (tests/fuzz/, docs/fuzzing.md) and by callers that
+// already hold the bytes.
+PgmError parse_pgm_info(const std::uint8_t* bytes, long size_bytes, PgmInfo* info, PgmDetail* detail = nullptr);
+PgmError parse_pgm(const std::uint8_t* bytes, long size_bytes, MutableGreyImage* destination,
+                   PgmDetail* detail = nullptr);
+
 // Writes an 8-bit P5 file.
 PgmError write_pgm(const char* path, const GreyImageView& image);
 
