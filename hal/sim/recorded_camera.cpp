@@ -15,10 +15,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <sstream>
 #include <utility>
 
 #include "hal/sim/pgm_io.hpp"
+#include "hal/sim/recording_lists.hpp"
 
 namespace loom::hal::sim {
 namespace {
@@ -30,9 +30,6 @@ constexpr std::size_t kSuffixChars = sizeof kFrameSuffix - 1;
 // 18 decimal digits always fit an int64; longer numbers are not frame names.
 constexpr std::size_t kMaxFrameDigits = 18;
 constexpr std::size_t kMaxFrameNameChars = kPrefixChars + kMaxFrameDigits + kSuffixChars;
-// Beyond ~31 years a time in seconds is a unit mistake, and microseconds of it
-// would no longer be exact in a double.
-constexpr double kMaxAbsTimestamp_s = 1e9;
 
 struct ParsedName {
   std::int64_t id = 0;
@@ -58,20 +55,12 @@ bool parse_frame_name(const char* name, ParsedName* out) {
   return true;
 }
 
-std::vector<std::string> split_whitespace(const std::string& text) {
-  std::vector<std::string> tokens;
-  std::istringstream in(text);
-  std::string token;
-  while (in >> token) tokens.push_back(token);
-  return tokens;
-}
-
 enum class FrameList : std::uint8_t { kAbsent, kRead, kBad };
 
 // labels.txt and timestamps.txt share a shape: optional, and when present
-// exactly one white-space separated token per frame. On kBad, *problem says why.
-FrameList read_frame_list(const std::string& path, std::size_t frame_count, const char* noun,
-                          std::vector<std::string>* tokens, std::string* problem) {
+// one white-space separated token per frame (recording_lists.hpp parses
+// the text). Here only the file: its text into *text; on kBad, *problem says why.
+FrameList read_frame_list(const std::string& path, std::string* text, std::string* problem) {
   // Regular files only, and never a blocking open: a FIFO named labels.txt
   // would otherwise hang the replay (docs/data-formats.md).
   struct stat info {};
@@ -89,7 +78,6 @@ FrameList read_frame_list(const std::string& path, std::size_t frame_count, cons
     *problem = path + ": cannot be read: " + std::strerror(errno);
     return FrameList::kBad;
   }
-  std::string text;
   bool ok = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode);
   if (!ok) *problem = path + ": not a regular file";
   char chunk[4096];
@@ -102,17 +90,10 @@ FrameList read_frame_list(const std::string& path, std::size_t frame_count, cons
       ok = false;
       break;
     }
-    text.append(chunk, static_cast<std::size_t>(got));
+    text->append(chunk, static_cast<std::size_t>(got));
   }
   ::close(fd);
-  if (!ok) return FrameList::kBad;
-  *tokens = split_whitespace(text);
-  if (tokens->size() != frame_count) {
-    *problem = path + ": " + std::to_string(tokens->size()) + " " + noun + " for " + std::to_string(frame_count) +
-               " frames";
-    return FrameList::kBad;
-  }
-  return FrameList::kRead;
+  return ok ? FrameList::kRead : FrameList::kBad;
 }
 
 RecordingOpenResult failure(RecordingError error, std::string message) {
@@ -277,18 +258,15 @@ RecordingOpenResult RecordedCamera::check_headers() {
 
 // 4. labels.txt: exactly one 0 or 1 per frame.
 RecordingOpenResult RecordedCamera::read_labels(const std::string& labels_path) {
-  std::vector<std::string> tokens;
-  std::string problem;
-  switch (read_frame_list(labels_path, frames_.size(), "labels", &tokens, &problem)) {
+  std::string text, problem;
+  std::vector<std::int8_t> labels;
+  switch (read_frame_list(labels_path, &text, &problem)) {
     case FrameList::kAbsent: break;
     case FrameList::kBad: return failure(RecordingError::kBadLabels, problem);
     case FrameList::kRead:
-      for (std::size_t i = 0; i < tokens.size(); ++i) {
-        if (tokens[i] != "0" && tokens[i] != "1")
-          return failure(RecordingError::kBadLabels, labels_path + ": label " + std::to_string(i + 1) + " is '" +
-                                                         tokens[i] + "' (0 or 1 expected)");
-        frames_[i].label = static_cast<std::int8_t>(tokens[i][0] - '0');
-      }
+      if (!parse_labels_text(text, frames_.size(), labels_path, &labels, &problem))
+        return failure(RecordingError::kBadLabels, problem);
+      for (std::size_t i = 0; i < labels.size(); ++i) frames_[i].label = labels[i];
       has_labels_ = true;
       break;
   }
@@ -301,12 +279,17 @@ RecordingOpenResult RecordedCamera::read_labels(const std::string& labels_path) 
 // when the recording was made) is a gap in time, and the first frame is at 0.
 RecordingOpenResult RecordedCamera::read_timestamps(const std::string& times_path, const std::string& folder,
                                                     double frame_rate_hz) {
-  std::vector<std::string> tokens;
-  std::string problem;
-  switch (read_frame_list(times_path, frames_.size(), "times", &tokens, &problem)) {
+  std::string text, problem;
+  std::vector<std::int64_t> times_us;
+  switch (read_frame_list(times_path, &text, &problem)) {
     case FrameList::kAbsent: return timestamps_from_numbers(folder, frame_rate_hz);
     case FrameList::kBad: return failure(RecordingError::kBadTimestamps, problem);
-    case FrameList::kRead: return timestamps_from_tokens(times_path, tokens);
+    case FrameList::kRead:
+      if (!parse_timestamps_text(text, frames_.size(), times_path, &times_us, &problem))
+        return failure(RecordingError::kBadTimestamps, problem);
+      for (std::size_t i = 0; i < times_us.size(); ++i) frames_[i].timestamp_us = times_us[i];
+      has_timestamps_ = true;
+      break;
   }
   return RecordingOpenResult{};
 }
@@ -320,24 +303,6 @@ RecordingOpenResult RecordedCamera::timestamps_from_numbers(const std::string& f
                          std::to_string(frames_[i].id) + " span more than 1e9 s at this frame rate");
     frames_[i].timestamp_us = std::llround(t_us);
   }
-  return RecordingOpenResult{};
-}
-
-RecordingOpenResult RecordedCamera::timestamps_from_tokens(const std::string& times_path,
-                                                           const std::vector<std::string>& tokens) {
-  for (std::size_t i = 0; i < tokens.size(); ++i) {
-    const std::string where = times_path + ": time " + std::to_string(i + 1) + " '" + tokens[i] + "'";
-    char* end = nullptr;
-    const double t_s = std::strtod(tokens[i].c_str(), &end);
-    if (end == tokens[i].c_str() || *end != '\0')
-      return failure(RecordingError::kBadTimestamps, where + " is not a number");
-    if (!std::isfinite(t_s) || std::fabs(t_s) > kMaxAbsTimestamp_s)
-      return failure(RecordingError::kBadTimestamps, where + " is not a finite time in seconds");
-    frames_[i].timestamp_us = std::llround(t_s * 1e6);
-    if (i > 0 && frames_[i].timestamp_us <= frames_[i - 1].timestamp_us)
-      return failure(RecordingError::kBadTimestamps, where + " does not increase (microsecond resolution)");
-  }
-  has_timestamps_ = true;
   return RecordingOpenResult{};
 }
 

@@ -103,7 +103,6 @@ class RecordedCamera final : public hal::Camera {
   RecordingOpenResult read_labels(const std::string& labels_path);
   RecordingOpenResult read_timestamps(const std::string& times_path, const std::string& folder, double frame_rate_hz);
   RecordingOpenResult timestamps_from_numbers(const std::string& folder, double frame_rate_hz);
-  RecordingOpenResult timestamps_from_tokens(const std::string& times_path, const std::vector<std::string>& tokens);
   void build_frame_path(const FrameEntry& frame);
   void set_error(const char* reason);
 
