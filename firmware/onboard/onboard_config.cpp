@@ -10,7 +10,7 @@
 
 #include "core/capacities.hpp"
 #include "core/edit_distance.hpp"
-#include "firmware/onboard/devices.hpp"
+#include "firmware/onboard/source_syntax.hpp"
 
 namespace loom::fw::onboard {
 namespace {
