@@ -13,6 +13,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(LOOM_BUILD_TESTS "Build the doctest suite" ON)
 option(LOOM_BUILD_HOST_SIM "Build the host simulation tools" ON)
 option(LOOM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (with float-cast-overflow)" OFF)
+# The libFuzzer targets alone (tests/fuzz/, docs/fuzzing.md): clang, each
+# parser's sources compiled into its target; nothing else of the project.
+option(LOOM_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 # Only the three OpenCV modules the design card allows; nothing else is linked.
 find_package(OpenCV 4 REQUIRED COMPONENTS core features2d video)
@@ -38,6 +41,12 @@ endif()
 # Where the real development data lives (tests and benchmarks skip without it).
 set(LOOM_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real frames and textures (read-only)")
 set(LOOM_SHARED_TOOLS_DIR "${CMAKE_SOURCE_DIR}/../shared/tools" CACHE PATH "Scoring tools (read-only)")
+
+if(LOOM_FUZZ)
+  add_subdirectory(core)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(core)
 add_subdirectory(algo)
