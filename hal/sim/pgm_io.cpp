@@ -66,7 +66,8 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' |
 class HeaderReader {
  public:
   explicit HeaderReader(int fd) : fd_(fd) {}
-  HeaderReader(const std::uint8_t* bytes, long size_bytes) : bytes_(bytes), bytes_size_(size_bytes) {}
+  HeaderReader(const std::uint8_t* bytes, long size_bytes)
+      : from_memory_(true), bytes_(bytes), bytes_size_(bytes != nullptr ? size_bytes : 0) {}
   // The next byte, or -1 at the end of the input, a read error or the limit.
   int peek() {
     if (pos_ == length_) {
@@ -97,12 +98,13 @@ class HeaderReader {
   static constexpr long kWindowBytes = 512;
   // Up to `want` bytes after the consumed ones into the window; -1 on a read error.
   long refill(long want) {
-    if (bytes_ == nullptr) return read_fully(fd_, window_, want);
+    if (!from_memory_) return read_fully(fd_, window_, want);
     const long n = std::max(0L, std::min(want, bytes_size_ - consumed_));
     if (n > 0) std::memcpy(window_, bytes_ + consumed_, static_cast<std::size_t>(n));
     return n;
   }
   int fd_ = -1;
+  bool from_memory_ = false;
   const std::uint8_t* bytes_ = nullptr;
   long bytes_size_ = 0;
   char window_[kWindowBytes];
