@@ -303,6 +303,12 @@ bool set_key(const char* key, const char* value, const char* where, OnboardConfi
       for (std::size_t i = 0; i < n; ++i)
         if (value[i] == ' ' || value[i] == '\t')
           return fail(error, "%s: %s = %s: no blanks in a value (%s)", where, key, value, k->help);
+      // "key = #x" reads as an empty value (a comment after a blank), so a
+      // value that starts with '#' could not be written back in a file
+      // (print_config); "key =#x" and "--key #x" are refused for it too.
+      if (value[0] == '#')
+        return fail(error, "%s: %s = %s: a value cannot start with '#' (in a file, ' #' starts a comment)", where,
+                    key, value);
       char why[200] = "";
       if (k->check != nullptr && n > 0 && !k->check(value, why, sizeof why))
         return fail(error, "%s: %s = %s: %s", where, key, value, why);

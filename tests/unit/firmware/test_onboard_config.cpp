@@ -333,3 +333,23 @@ TEST_CASE("onboard config: the printed configuration is a file that reads back t
   CHECK(back.autopilot_kind() == AutopilotKind::kArduPilot);
   CHECK(back.commands_csv[0] == '\0');
 }
+
+TEST_CASE("onboard config: a text value cannot start with '#', which would read back as a comment") {
+  // "commands_csv =#x" was taken as the path "#x", but print_config writes
+  // "commands_csv = #x", which reads back as no path at all.
+  for (const char* text : {"commands_csv =#x\n", "mission =#\n", "camera=#frames:rec\n"}) {
+    CAPTURE(text);
+    OnboardConfig c = defaults();
+    ConfigError error;
+    CHECK_FALSE(parse_config_text(text, "in.conf", &c, &error));
+    CHECK(contains(error.message, "in.conf:1: "));
+    CHECK(contains(error.message, "cannot start with '#'"));
+  }
+  OnboardConfig c = defaults();
+  ConfigError error;
+  CHECK_FALSE(set_key("commands_csv", "#out.csv", "command line", &c, &error));
+  CHECK(contains(error.message, "command line: commands_csv = #out.csv: a value cannot start with '#'"));
+  // '#' inside a value is part of it, and reads back.
+  REQUIRE(parse_config_text("commands_csv = out#1.csv\n", "in.conf", &c, &error));
+  CHECK(std::strcmp(c.commands_csv, "out#1.csv") == 0);
+}
