@@ -25,6 +25,7 @@
 #include "host_sim/app/fault_campaign_command.hpp"
 #include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/intruders_command.hpp"
+#include "host_sim/app/main_options.hpp"
 #include "host_sim/app/motion_eval_command.hpp"
 #include "host_sim/app/sitl_command.hpp"
 #include "host_sim/app/state_eval_command.hpp"
@@ -89,23 +90,6 @@ void usage() {
       LOOM_DEFAULT_DATA_DIR);
 }
 
-// The options of the demo, replay and bench (README.md's command list).
-constexpr loom::host::OptionSpec kDemoOptions[] = {
-    loom::host::text_option("--out", "the output folder"),
-    loom::host::int_option("--seed", 0, 4294967295.0, "", "scenario seed"),
-};
-constexpr loom::host::OptionSpec kReplayOptions[] = {
-    loom::host::text_option("--recording", "the recording folder"),
-    loom::host::text_option("--out", "the output folder"),
-    loom::host::real_option("--fps", 1, 1000, "Hz", "the recording's frame rate"),
-    loom::host::flag_option("--no-pictures", "no detection pictures"),
-    loom::host::flag_option("--skip-bad-frames", "replay without the refused frames instead of failing"),
-};
-constexpr loom::host::OptionSpec kBenchOptions[] = {
-    loom::host::text_option("--data", "the data folder"),
-    loom::host::int_option("--frames", 1, 100000, "frames", "synthetic frames to time"),
-};
-
 int usage_error(const char* command, const std::string& why) {
   std::fprintf(stderr, "loom_sim%s%s: %s\n", command[0] != '\0' ? " " : "", command, why.c_str());
   return 2;
@@ -115,7 +99,7 @@ int usage_error(const char* command, const std::string& why) {
 // (host_sim/scenarios/demo.scn), its records and plots in --out (default
 // ./loom-demo-flight).
 int run_flight_demo(const loom::host::CliArgs& args) {
-  const std::string bad = args.check({kDemoOptions});
+  const std::string bad = args.check({loom::host::kDemoOptions});
   if (!bad.empty()) return usage_error("", bad);
   const std::string scenario = std::string(LOOM_SCENARIO_DIR) + "/demo.scn";
   const std::string out = args.get("--out", "loom-demo-flight");
@@ -134,7 +118,7 @@ int run_flight_demo(const loom::host::CliArgs& args) {
 }
 
 int run_replay_command(const loom::host::CliArgs& args) {
-  const std::string bad = args.check({kReplayOptions, loom::host::kDetectorOptions});
+  const std::string bad = args.check({loom::host::kReplayOptions, loom::host::kDetectorOptions});
   if (!bad.empty()) return usage_error("replay", bad);
   loom::host::ReplayOptions options;
   options.recording_dir = args.get("--recording", "");
@@ -191,7 +175,7 @@ int main(int argc, char** argv) {
   if (std::strcmp(command, "state-eval") == 0) return loom::host::run_state_eval_command(args, LOOM_DEFAULT_DATA_DIR);
   if (std::strcmp(command, "budget-check") == 0) return loom::host::run_budget_check_command(args, LOOM_BUDGETS_DIR);
   if (std::strcmp(command, "bench") == 0) {
-    const std::string bad = args.check({kBenchOptions});
+    const std::string bad = args.check({loom::host::kBenchOptions});
     if (!bad.empty()) return usage_error("bench", bad);
     loom::host::BenchOptions options;
     options.data_dir = args.get("--data", LOOM_DEFAULT_DATA_DIR);

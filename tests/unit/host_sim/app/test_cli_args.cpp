@@ -8,6 +8,7 @@
 
 #include "host_sim/app/cli_args.hpp"
 #include "host_sim/app/detector_options.hpp"
+#include "host_sim/app/main_options.hpp"
 
 namespace {
 
@@ -96,4 +97,18 @@ TEST_CASE("cli args: the detector options' table refuses the documented out-of-r
   CHECK(fov.args().check({loom::host::kDetectorOptions}).find("--camera-fov-deg 500: out of range; ") == 0);
   Argv fine({"--fps", "30", "--ratio", "0.7", "--paper", "--feature", "orb"});
   CHECK(fine.args().check({kOptions, loom::host::kDetectorOptions}) == "");
+}
+
+TEST_CASE("cli args: replay takes every option its usage names, --skip-bad-frames among them") {
+  // The usage and docs/data-formats.md name --skip-bad-frames; a table
+  // without it refuses `loom_sim replay ... --skip-bad-frames` as an
+  // unknown option.
+  Argv argv({"--recording", "rec", "--out", "o", "--fps", "25", "--no-pictures", "--skip-bad-frames", "--paper"});
+  const CliArgs args = argv.args();
+  CHECK(args.check({loom::host::kReplayOptions, loom::host::kDetectorOptions}) == "");
+  CHECK(args.has("--skip-bad-frames"));
+  Argv demo({"--seed", "4294967295", "--out", "d"});
+  CHECK(demo.args().check({loom::host::kDemoOptions}) == "");
+  Argv bench({"--frames", "0"});
+  CHECK(bench.args().check({loom::host::kBenchOptions}).find("--frames 0: out of range") == 0);
 }
