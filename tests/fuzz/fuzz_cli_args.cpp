@@ -1,10 +1,9 @@
 // Fuzz target: loom_sim's command-line check (host_sim/app/cli_args.hpp
 // CliArgs::check and check_values). The input split at NUL bytes is argv
-// after "loom_sim fuzz" (at most kMaxArgs words); byte 0 picks the tables:
-// the detector options every detector command shares (kDetectorOptions,
-// host_sim/app/detector_options.hpp), a table of the other shapes the
-// commands declare (a 32-bit seed, a closed range from 1, a flag, texts),
-// or both.
+// after "loom_sim fuzz" (at most kMaxArgs words); byte 0 picks loom_sim's
+// tables (host_sim/app/main_options.hpp, detector_options.hpp): replay's
+// (its own and the detector options), the demo's (a 32-bit seed),
+// bench's, or the detector options alone.
 // Contract checked:
 //   - a refusal names one of the words given;
 //   - after check() accepts, check_values() accepts too, and every
@@ -14,11 +13,13 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
 #include "host_sim/app/cli_args.hpp"
 #include "host_sim/app/detector_options.hpp"
+#include "host_sim/app/main_options.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 namespace {
@@ -28,15 +29,6 @@ using loom::host::OptionSpec;
 using loom::host::OptionTable;
 
 constexpr std::size_t kMaxArgs = 64;
-// The shapes of the commands' own tables (fly, campaign, replay, bench):
-// the seed's range does not fit an int.
-constexpr OptionSpec kCommandShapes[] = {
-    loom::host::text_option("--out", "the output folder"),
-    loom::host::int_option("--seed", 0, 4294967295.0, "", "scenario seed"),
-    loom::host::real_option("--fps", 1, 1000, "Hz", "the recording's frame rate"),
-    loom::host::int_option("--frames", 1, 100000, "frames", "synthetic frames to time"),
-    loom::host::flag_option("--quiet", "no event log on stdout"),
-};
 
 void check_accepted(const loom::host::CliArgs& args, const OptionTable& table) {
   for (std::size_t k = 0; k < table.count; ++k) {
@@ -58,7 +50,7 @@ void check_accepted(const loom::host::CliArgs& args, const OptionTable& table) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const int tables = data[0] % 3;
+  const int tables = data[0] % 4;
   std::vector<std::string> words{"loom_sim", "fuzz"};
   std::string word;
   for (std::size_t i = 1; i < size; ++i) {
@@ -76,10 +68,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   argv.push_back(nullptr);
   const loom::host::CliArgs args(static_cast<int>(words.size()), argv.data(), 2);
 
-  std::string problem;
-  if (tables == 0) problem = args.check({loom::host::kDetectorOptions});
-  if (tables == 1) problem = args.check({kCommandShapes});
-  if (tables == 2) problem = args.check({kCommandShapes, loom::host::kDetectorOptions});
+  namespace h = loom::host;
+  const std::initializer_list<OptionTable> choices[] = {
+      {h::kReplayOptions, h::kDetectorOptions}, {h::kDemoOptions}, {h::kBenchOptions}, {h::kDetectorOptions}};
+  const std::initializer_list<OptionTable>& chosen = choices[tables];
+  const std::string problem = args.check(chosen);
   if (!problem.empty()) {
     bool names_a_word = false;
     for (std::size_t i = 2; i < words.size() && !names_a_word; ++i)
@@ -87,13 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     LOOM_FUZZ_CHECK(names_a_word, "a refusal names one of the words given");
     return 0;
   }
-  if (tables != 1) {
-    LOOM_FUZZ_CHECK(args.check_values({loom::host::kDetectorOptions}).empty(), "check_values() agrees with check()");
-    check_accepted(args, loom::host::kDetectorOptions);
-  }
-  if (tables != 0) {
-    LOOM_FUZZ_CHECK(args.check_values({kCommandShapes}).empty(), "check_values() agrees with check()");
-    check_accepted(args, kCommandShapes);
-  }
+  LOOM_FUZZ_CHECK(args.check_values(chosen).empty(), "check_values() agrees with check()");
+  for (const OptionTable& table : chosen) check_accepted(args, table);
   return 0;
 }

@@ -12,7 +12,9 @@
 # Builds the `fuzz` preset (build/fuzz) first when needed. A finding is
 # saved as build/fuzz/findings/<target>/crash-*, leak-*, timeout-* or oom-*;
 # the log of each run is build/fuzz/logs/<target>.log. The corpus in the
-# repository is never written: new inputs go to a temporary copy.
+# repository is never written: new inputs go to a temporary copy. A
+# target's dictionary (tests/fuzz/<target>.dict, the format's words) is used
+# when there is one.
 # Environment: LOOM_JOBS (default 2) is the build's parallelism.
 set -euo pipefail
 
@@ -85,9 +87,12 @@ for t in "${targets[@]}"; do
   # -timeout: one input taking 10 s is a hang; -rss_limit_mb: a runaway allocation.
   limit=(-max_total_time="$seconds")
   [[ -n "$runs" ]] && limit=(-runs="$runs")
+  # The format's words, where a target has them (tests/fuzz/<target>.dict).
+  dict=()
+  [[ -f "$repo/tests/fuzz/$t.dict" ]] && dict=(-dict="$repo/tests/fuzz/$t.dict")
   t0=$(date +%s)
   set +e
-  "$build/bin/fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  "$build/bin/fuzz_$t" "${limit[@]}" "${dict[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1
   rc=$?
   set -e
