@@ -2,7 +2,9 @@
 // docs/mavlink.md). Input: byte 0 the configuration (bit 0: v1 refused,
 // bit 1: the signing key of the reference's signed golden frame, bit 2:
 // signed frames required, bit 3: the stream cut into datagrams of byte 1
-// + 1 bytes, flush() after each), then the byte stream.
+// + 1 bytes, flush() after each, bit 4: every candidate's checksum, and
+// with the key its signature, made right before parsing, so that mutated
+// frames get past the CRC), then the byte stream.
 // Contract checked, for every frame handed up:
 //   - it is the bytes of the stream at its stream_offset: magic, header
 //     fields, payload (zero-extended past payload_size), wire_size;
@@ -17,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include "hal/mavlink/crc.hpp"
 #include "hal/mavlink/frame_encoder.hpp"
@@ -92,6 +95,32 @@ void check_frame(const mav::Frame& f, Stream* s) {
   s->next_free_offset = f.stream_offset + f.wire_size;
 }
 
+// Bit 4: from the last magic byte to the first, each candidate whose
+// message id is known and whose bytes are all there gets its right
+// checksum (and, with a key and the signed flag, its right signature).
+// Back to front, so that a frame holding a later one in its payload is
+// checksummed over the later one's final bytes.
+void make_checksums_right(std::uint8_t* b, std::size_t size, const mav::ParserConfig& config) {
+  for (std::size_t i = size; i-- > 0;) {
+    const bool v2 = b[i] == mav::kMagicV2;
+    if (!v2 && b[i] != mav::kMagicV1) continue;
+    const std::size_t header = v2 ? loom::cap::kMavlinkV2HeaderBytes : loom::cap::kMavlinkV1HeaderBytes;
+    if (i + header > size) continue;
+    const std::uint32_t msgid =
+        v2 ? std::uint32_t{b[i + 7]} | (std::uint32_t{b[i + 8]} << 8) | (std::uint32_t{b[i + 9]} << 16) : b[i + 5];
+    const mav::MessageInfo* info = mav::find_message(msgid);
+    if (info == nullptr) continue;
+    const std::size_t crc_at = header + b[i + 1];
+    if (i + crc_at + loom::cap::kMavlinkChecksumBytes > size) continue;
+    const std::uint16_t crc = mav::crc_accumulate(info->crc_extra, mav::crc_accumulate(b + i + 1, crc_at - 1, mav::kCrcInitial));
+    b[i + crc_at] = static_cast<std::uint8_t>(crc & 0xFF);
+    b[i + crc_at + 1] = static_cast<std::uint8_t>(crc >> 8);
+    const std::size_t total = crc_at + loom::cap::kMavlinkChecksumBytes + loom::cap::kMavlinkSignatureBytes;
+    if (v2 && config.key != nullptr && (b[i + 2] & mav::kIncompatSigned) != 0 && i + total <= size)
+      mav::signature_hash(*config.key, b + i, total - mav::kSignatureHashBytes, b + i + total - mav::kSignatureHashBytes);
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -105,7 +134,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   config.require_signed = (options & 4) != 0;
   const std::size_t datagram_bytes = (options & 8) != 0 ? std::size_t{data[1]} + 1 : size;
 
-  Stream stream{data + 2, size - 2, &config};
+  std::vector<std::uint8_t> bytes(data + 2, data + size);
+  if ((options & 16) != 0) make_checksums_right(bytes.data(), bytes.size(), config);
+  Stream stream{bytes.data(), bytes.size(), &config};
   mav::Parser parser(config);
   mav::Frame frame;
   for (std::size_t at = 0; at < stream.size; at += datagram_bytes) {
