@@ -61,6 +61,10 @@ done
 
 build="$repo/build/fuzz"
 cd "$repo"
+if ! command -v clang++ >/dev/null; then
+  echo "run_fuzz: clang++ not found; the fuzz targets need clang and libclang-rt-14-dev (toolchains/install_deps.sh)" >&2
+  exit 1
+fi
 start=$(date +%s)
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake --preset fuzz >/dev/null || { echo "run_fuzz: cmake --preset fuzz failed" >&2; exit 1; }
