@@ -9,6 +9,7 @@
 #      and loom_sim budget-check: instructions per task under callgrind, the
 #      5 % regression gate against host_sim/budgets/instruction_baseline.csv
 #   3. host-debug (AddressSanitizer + UndefinedBehaviorSanitizer): configure, build, ctest
+#      and the libFuzzer targets, built with clang and run 5 s each (tests/fuzz/run_fuzz.sh)
 #   4. aarch64 cross build, the tests labelled qemu under qemu-user
 #      (toolchains/cross_test.sh; tests/CMakeLists.txt says what the label holds)
 #   5. armhf cross build of loom_flight and the unit and HAL tests, run under
@@ -80,6 +81,9 @@ rmdir "$no_shared_dir" 2>/dev/null || true
 stage "budget-check (callgrind, 5 % gate)" build/release/bin/loom_sim budget-check --jobs "$jobs" \
   --budget-report-only || true
 host_preset host-debug
+# libFuzzer targets of the parsers (docs/fuzzing.md): clang, build/fuzz, a
+# short run of each target on its corpus (5 s each).
+stage "fuzz targets (short run)" bash tests/fuzz/run_fuzz.sh || true
 
 if [[ "${LOOM_SKIP_CROSS:-0}" == "1" ]]; then
   results+=("$(printf '%-34s %-6s' "aarch64 cross build + qemu ctest" skipped) (LOOM_SKIP_CROSS=1)")
