@@ -1,15 +1,16 @@
 // loom_soak: one simulated hour of flight (108,000 frames at 30 Hz) through
 // the whole firmware app in accelerated time, with the heap counter of
-// this folder linked in. It prints, and checks:
+// this folder linked in. It prints, and checks (all but the times):
 //   - heap calls from project code after seal: 0;
 //   - OpenCV's heap in use: flat (the same at every report after warm-up,
 //     within the tolerance of the steady-state test);
 //   - every pool's high-water mark against its capacity;
 //   - no counter wrapped: each equals the count the run implies, and the
 //     headroom of the 32-bit counters is printed;
-//   - no task overrun at its budget, timed on the thread's CPU clock
+//   - task overruns at their budgets, timed on the thread's CPU clock
 //     (hal/sim/host_clock.hpp: a shared machine's preemption is not the
-//     task's time).
+//     task's time): printed, not checked, so that the exit status does not
+//     depend on the machine (budgets in instructions: loom_sim budget-check).
 // The frames are a rendered approach held in memory, played forward and
 // back (the frontal detector flags, then sees a retreat); two intruders on
 // an 8 s loop keep the plan task planning, committing and reacting; the
@@ -198,7 +199,10 @@ int main(int argc, char** argv) {
   check(static_cast<long>(c.motion_frames) <= total_frames && static_cast<long>(c.frames_evaluated) <= total_frames &&
             c.plan_runs > 0,
         "the other counters are within the frames played, the plan task ran", &failures);
-  check(overruns == 0, "no task overrun at its budget (thread CPU time)", &failures);
+  // A time, not a check: the exit status stays deterministic (a test must
+  // not depend on the machine's load); the figure is printed for the record.
+  std::printf("  %-4s task overruns at budget (thread CPU time): %" PRIu64 "\n", overruns == 0 ? "ok" : "note",
+              overruns);
   check(mat.fallback_total() == 0 && frame_pool.exhausted_count() == 0 && app->pools().refused_total() == 0,
         "no pool ran out (no heap fallback, no exhausted frame pool, no refused carve)", &failures);
   std::printf("soak: %s\n", failures == 0 ? "passed" : "FAILED");
