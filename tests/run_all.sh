@@ -52,13 +52,15 @@ stage() {
   return "$rc"
 }
 
-# configure, build and test one host preset; a failed step skips the rest of it.
+# configure, build and test one host preset; a failed step skips the rest of
+# it. Further arguments go to its ctest.
 host_preset() {
   local preset="$1"
+  shift
   stage "$preset: configure" cmake --preset "$preset" || return 0
   stage "$preset: build" cmake --build --preset "$preset" -j "$jobs" || return 0
   # --no-tests=error: an empty suite is a failure, not a silent pass.
-  stage "$preset: ctest" ctest --preset "$preset" -j "$jobs" --no-tests=error || return 0
+  stage "$preset: ctest" ctest --preset "$preset" -j "$jobs" --no-tests=error "$@" || return 0
 }
 
 # Without the dependencies nothing else can run.
@@ -80,7 +82,11 @@ rmdir "$no_shared_dir" 2>/dev/null || true
 # the time budgets of the task table are the host's (same section).
 stage "budget-check (callgrind, 5 % gate)" build/release/bin/loom_sim budget-check --jobs "$jobs" \
   --budget-report-only || true
-host_preset host-debug
+# Under the sanitizers, all but the two rendered-approach shards: the same
+# detector paths run sanitized in closed_loop, replay, dev_data, gap_timing
+# and detector_robustness, and these two cost the stage 2.5 minutes of its
+# incremental budget (the release build runs them in full).
+host_preset host-debug -E '^loom_integration_tests_(frontal_eval|synthetic_approach)$'
 # libFuzzer targets of the parsers (docs/fuzzing.md): clang, build/fuzz, a
 # short run of each target on its corpus (5 s each).
 stage "fuzz targets (short run)" bash tests/fuzz/run_fuzz.sh || true
