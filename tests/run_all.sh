@@ -9,6 +9,7 @@
 #      and loom_sim budget-check: instructions per task under callgrind, the
 #      5 % regression gate against host_sim/budgets/instruction_baseline.csv
 #   3. host-debug (AddressSanitizer + UndefinedBehaviorSanitizer): configure, build, ctest
+#      (all but the frontal_eval and synthetic_approach shards, see below)
 #      and the libFuzzer targets, built with clang and run 5 s each (tests/fuzz/run_fuzz.sh)
 #   4. aarch64 cross build, the tests labelled qemu under qemu-user
 #      (toolchains/cross_test.sh; tests/CMakeLists.txt says what the label holds)
