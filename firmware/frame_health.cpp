@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 
 namespace loom::fw {
@@ -27,9 +28,20 @@ FrameStats measure_frame(const GreyImageView& image, int sample_step_px) {
   long samples = 0, diffs = 0;
   for (int y = 0; y < image.height_px; ++y) {
     const std::uint8_t* row = image.row(y);
-    for (int x = 0; x < image.width_px; ++x) {
-      hash ^= row[x];
+    // FNV-1a over 8-byte words, the tail byte by byte: one multiply per 8
+    // pixels instead of per pixel (the multiply chain is the cost of a
+    // whole-frame pass). Multiplying by the odd prime is invertible, so two
+    // frames one pixel apart still hash apart.
+    int i = 0;
+    for (; i + 8 <= image.width_px; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, row + i, sizeof word);
+      hash ^= word;
       hash *= 1099511628211ull;  // FNV prime
+    }
+    for (; i < image.width_px; ++i) {
+      hash ^= row[i];
+      hash *= 1099511628211ull;
     }
     if (y % step != 0) continue;
     for (int x = 0; x < image.width_px; x += step) {

@@ -41,7 +41,7 @@ struct FrameStats {
   double mean_grey = 0.0;
   double contrast_grey = 0.0;        // standard deviation of the sampled pixels
   double neighbour_diff_grey = 0.0;  // mean |I(x+1, y) - I(x, y)| on the sampled rows
-  std::uint64_t hash = 0;            // FNV-1a over every pixel, row by row
+  std::uint64_t hash = 0;            // FNV-1a over every pixel, row by row, 8 bytes a step
 };
 
 // An empty view (no data, no pixels) gives zeros.
