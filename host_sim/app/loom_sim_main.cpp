@@ -144,6 +144,15 @@ int run_replay_command(const loom::host::CliArgs& args) {
   return 0;
 }
 
+int run_bench_command(const loom::host::CliArgs& args) {
+  const std::string bad = args.check({loom::host::kBenchOptions});
+  if (!bad.empty()) return usage_error("bench", bad);
+  loom::host::BenchOptions options;
+  options.data_dir = args.get("--data", LOOM_DEFAULT_DATA_DIR);
+  options.synthetic_frames = args.get_int("--frames", options.synthetic_frames);
+  return loom::host::run_bench(options);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,39 +167,38 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (std::strcmp(command, "") == 0) return run_flight_demo(args);
-  if (std::strcmp(command, "detect-demo") == 0) return loom::host::run_demo(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "replay") == 0) return run_replay_command(args);
-  if (std::strcmp(command, "approach") == 0) return loom::host::run_approach_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "campaign") == 0) return loom::host::run_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "encounters") == 0)
-    return loom::host::run_encounters_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "fault-campaign") == 0)
-    return loom::host::run_fault_campaign_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "fly") == 0) return loom::host::run_fly_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "intruders") == 0) return loom::host::run_intruders_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "frontal-eval") == 0)
-    return loom::host::run_frontal_eval_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "motion-eval") == 0) return loom::host::run_motion_eval_command(args);
-  if (std::strcmp(command, "sitl") == 0) return loom::host::run_sitl_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "state-eval") == 0) return loom::host::run_state_eval_command(args, LOOM_DEFAULT_DATA_DIR);
-  if (std::strcmp(command, "budget-check") == 0) return loom::host::run_budget_check_command(args, LOOM_BUDGETS_DIR);
-  if (std::strcmp(command, "bench") == 0) {
-    const std::string bad = args.check({loom::host::kBenchOptions});
-    if (!bad.empty()) return usage_error("bench", bad);
-    loom::host::BenchOptions options;
-    options.data_dir = args.get("--data", LOOM_DEFAULT_DATA_DIR);
-    options.synthetic_frames = args.get_int("--frames", options.synthetic_frames);
-    return loom::host::run_bench(options);
-  }
+  // One table: the dispatch and the "did you mean" hint read the same names.
+  using loom::host::CliArgs;
+  struct Command {
+    const char* name;
+    int (*run)(const CliArgs& args);
+  };
+  static const Command kCommands[] = {
+      {"detect-demo", [](const CliArgs& a) { return loom::host::run_demo(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"replay", run_replay_command},
+      {"approach", [](const CliArgs& a) { return loom::host::run_approach_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"campaign", [](const CliArgs& a) { return loom::host::run_campaign_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"encounters", [](const CliArgs& a) { return loom::host::run_encounters_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"fault-campaign",
+       [](const CliArgs& a) { return loom::host::run_fault_campaign_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"fly", [](const CliArgs& a) { return loom::host::run_fly_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"intruders", [](const CliArgs& a) { return loom::host::run_intruders_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"frontal-eval",
+       [](const CliArgs& a) { return loom::host::run_frontal_eval_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"motion-eval", [](const CliArgs& a) { return loom::host::run_motion_eval_command(a); }},
+      {"sitl", [](const CliArgs& a) { return loom::host::run_sitl_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"state-eval", [](const CliArgs& a) { return loom::host::run_state_eval_command(a, LOOM_DEFAULT_DATA_DIR); }},
+      {"budget-check", [](const CliArgs& a) { return loom::host::run_budget_check_command(a, LOOM_BUDGETS_DIR); }},
+      {"bench", run_bench_command},
+  };
+  for (const Command& c : kCommands)
+    if (std::strcmp(command, c.name) == 0) return c.run(args);
   // The nearest command's name, when it is close (a typo), as for options.
-  static const char* const kCommands[] = {"detect-demo", "replay", "approach", "campaign", "encounters", "fly",
-                                          "intruders", "frontal-eval", "motion-eval", "sitl", "state-eval", "bench",
-                                          "budget-check"};
   const char* nearest = nullptr;
   int nearest_distance = 3;  // at most two edits away
-  for (const char* name : kCommands) {
-    const int d = loom::edit_distance(command, name);
-    if (d < nearest_distance) nearest = name, nearest_distance = d;
+  for (const Command& c : kCommands) {
+    const int d = loom::edit_distance(command, c.name);
+    if (d < nearest_distance) nearest = c.name, nearest_distance = d;
   }
   if (nearest != nullptr) {
     std::fprintf(stderr, "loom_sim: unknown command '%s' (did you mean %s?)\n", command, nearest);
