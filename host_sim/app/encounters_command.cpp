@@ -54,6 +54,8 @@ struct Settings {
   bool truth_tracks = false;
   bool interim_track_adapter = false;
   int jobs = 2;
+  int only = -1;        // fly this encounter alone (its index), -1: all
+  bool events = false;  // keep every flight's event log (OUT/events/)
   std::string textures_dir;
 };
 
@@ -66,6 +68,8 @@ constexpr OptionSpec kOptions[] = {
     conflicting(flag_option("--truth-tracks", "obstacle tracks from the truth"), "--interim-track-adapter"),
     flag_option("--interim-track-adapter", "the interim track adapter"),
     int_option("--jobs", 1, 256, "jobs", "parallel flights"),
+    int_option("--only", 0, 99999, "", "fly encounter I of the set alone"),
+    flag_option("--events", "every flight's event log into OUT/events/"),
     text_option("--data", "the data folder"),
 };
 
@@ -82,6 +86,9 @@ int read_settings(const CliArgs& args, const char* default_data_dir, Settings* s
   s->truth_tracks = args.has("--truth-tracks");
   s->interim_track_adapter = args.has("--interim-track-adapter");
   s->jobs = args.get_int("--jobs", 2);
+  s->only = args.get_int("--only", -1);
+  s->events = args.has("--events");
+  if (s->only >= s->n) return command_error("encounters", "--only I needs I < --n N", 2);
   s->textures_dir = textures_dir_of(args, default_data_dir);
   return 0;
 }
@@ -110,6 +117,23 @@ bool write_plots(const Settings& settings, const EncounterRecord& rec, std::stri
   for (int p = 0; p < kEncounterPolicyCount; ++p)
     in.trajectories.push_back(flown_trajectory(to_string(kEncounterPolicies[p]), p, rec.runs[p].flight.samples));
   return write_flight_plots(settings.out_dir, "encounter0_", in, error);
+}
+
+// OUT/events/encounter_I_POLICY.log: each flight's events, one per line.
+bool write_event_logs(const Settings& settings, const std::vector<EncounterRecord>& records, std::string* error) {
+  const std::string dir = settings.out_dir + "/events";
+  if (!make_folders(dir, error)) return false;
+  for (const EncounterRecord& rec : records)
+    for (int p = 0; p < kEncounterPolicyCount; ++p) {
+      char name[96];
+      std::snprintf(name, sizeof name, "/encounter_%d_%s.log", rec.encounter.index, to_string(kEncounterPolicies[p]));
+      const std::vector<std::string>& lines = rec.runs[p].flight.events;
+      if (!write_file(dir + name, [&](std::FILE* f) {
+            for (const std::string& l : lines) std::fprintf(f, "%s\n", l.c_str());
+          }, error))
+        return false;
+    }
+  return true;
 }
 
 double fraction(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
@@ -149,7 +173,7 @@ namespace {
 
 // Flies encounter `index` of (spec, seed) under every policy.
 EncounterRecord fly_encounter(const EncounterSpec& spec, std::uint32_t seed, int index, bool truth_tracks,
-                              const std::string& textures_dir, bool keep_samples) {
+                              const std::string& textures_dir, bool keep_samples, bool keep_events) {
   EncounterRecord rec;
   rec.encounter = make_encounter(spec, seed, index);
   for (int p = 0; p < kEncounterPolicyCount; ++p) {
@@ -161,7 +185,7 @@ EncounterRecord fly_encounter(const EncounterSpec& spec, std::uint32_t seed, int
     EncounterRun& run = rec.runs[p];
     run.ok = fly_scenario(rec.encounter.scenario, o, &run.flight, &run.error);
     run.flight.fault_ticks = {};  // not reported: a large set's memory
-    run.flight.events = {};
+    if (!keep_events) run.flight.events = {};
   }
   return rec;
 }
@@ -180,11 +204,15 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   }
   EncounterSpec spec;
   spec.interim_track_adapter = settings.interim_track_adapter;
-  std::vector<EncounterRecord> records(std::size_t(settings.n));
-  ProgressMeter progress("encounters", "encounters", settings.n);
-  const double wall_s = run_jobs(settings.n, settings.jobs, [&](int i) {
-    records[std::size_t(i)] = fly_encounter(spec, settings.seed, i, settings.truth_tracks, settings.textures_dir, i == 0);
+  const int first = settings.only >= 0 ? settings.only : 0;
+  const int count = settings.only >= 0 ? 1 : settings.n;
+  std::vector<EncounterRecord> records(static_cast<std::size_t>(count));
+  ProgressMeter progress("encounters", "encounters", count);
+  const double wall_s = run_jobs(count, settings.jobs, [&](int i) {
+    records[std::size_t(i)] = fly_encounter(spec, settings.seed, first + i, settings.truth_tracks,
+                                            settings.textures_dir, i == 0, settings.events);
   }, &progress);
+  if (settings.events && !write_event_logs(settings, records, &error)) return command_error("encounters", error, 1);
 
   // Tallies per geometry and policy; then rows by static obstacle (without,
   // with) and by intruder count (1, 2, 3); "all" last.
@@ -227,9 +255,10 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   if (!write_csv(settings, records, &error) || (!records.empty() && !write_plots(settings, records.front(), &error)))
     return command_error("encounters", error, 1);
 
-  std::printf("encounters: %d, seed %u, %s, %d jobs, wall %.1f s, %d flights refused\n", settings.n, settings.seed,
-              settings.truth_tracks ? "planner obstacles from truth (--truth-tracks)"
-                                    : "whole pipeline (interim track adapter)",
+  std::printf("encounters: %d, seed %u, %s, %d jobs, wall %.1f s, %d flights refused\n", count, settings.seed,
+              settings.truth_tracks            ? "planner obstacles from truth (--truth-tracks)"
+              : settings.interim_track_adapter ? "whole pipeline, moving obstacles from the interim track adapter"
+                                               : "whole pipeline, moving obstacles from the tracks' states",
               settings.jobs, wall_s, errors);
   std::printf("\nsuccess (goal in time, no collision, safety zone %.2f m kept against the true intruders)\n",
               encounter_flight_options(records.front().encounter, DecisionPolicy::kFull, false, "").safety_radius_m);
