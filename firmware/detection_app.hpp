@@ -126,6 +126,8 @@ class DetectionApp {
   const TrackReports& tracks() const { return reported_tracks_; }
   const TrackReports& all_tracks() const { return tracks_; }
   const MultiTargetTracker& tracker() const { return tracker_; }
+  // The tracks' world-frame states of the last track step (state estimator on).
+  const ObstacleStateReports& obstacle_states() const { return obstacle_states_; }
   const MotionDetector& motion_detector() const { return motion_; }
 
   // The fault state machine (docs/faults.md): its faults, their onsets and

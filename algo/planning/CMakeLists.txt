@@ -4,6 +4,6 @@
 # planner's obstacles built from the detections (planning_obstacles: the
 # frontal obstacle, the tracks' states).
 loom_algo_method(planning
-  SOURCES vehicle_model.cpp predicted_obstacle.cpp collision_prediction.cpp cl_rrt.cpp execution_loop.cpp decision.cpp
+  SOURCES vehicle_model.cpp predicted_obstacle.cpp collision_prediction.cpp collision_probability.cpp cl_rrt.cpp execution_loop.cpp decision.cpp
           static_obstacle_memory.cpp planning_obstacles.cpp
   LINKS loom_algo_common loom_algo_expansion loom_algo_tracking loom_algo_avoidance)

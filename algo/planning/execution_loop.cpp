@@ -234,6 +234,22 @@ ExecutionOutput ExecutionLoop::step(const VehicleState& state, Span<const Predic
       out.prediction = predict_collision_hold(model_, state, hold_command_, obstacles_.span(), safety_, airspace_,
                                               horizon_s_, scratch_);
     }
+    if (out.prediction.collision && out.prediction.violation == Violation::kObstacle) {
+      // The decision under uncertainty: how likely is the entry the
+      // inflated zone predicts? (scratch_ holds the predicted trajectory.)
+      for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+        const CollisionRisk r = collision_risk(scratch_.span(), obstacles_[j],
+                                               safety_.vehicle_radius_m + safety_.margin_m);
+        if (r.probability > out.risk.probability) {
+          out.risk = r;
+          out.risk_obstacle_index = static_cast<int>(j);
+        }
+      }
+      if (out.risk.probability < config_.act_probability) {
+        ++counters_.unlikely_entries;
+        out.prediction.collision = false;  // kept as predicted in violation / time for the log
+      }
+    }
     // A limit the held reaction will reach later is no collision to react
     // to: the branches below plan from the hold.
     const bool own_limit_ahead = !has_committed_ && reacting_ && out.prediction.violation == Violation::kAltitude;

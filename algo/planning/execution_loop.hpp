@@ -48,6 +48,7 @@
 
 #include "algo/planning/cl_rrt.hpp"
 #include "algo/planning/collision_prediction.hpp"
+#include "algo/planning/collision_probability.hpp"
 
 namespace loom {
 
@@ -91,6 +92,17 @@ struct ExecutionConfig {
   // mission's segment): the "reactive only" policy of the encounters
   // comparison (docs/closed-loop.md).
   bool tree_expand_enabled = true;
+  // The decision under uncertainty (algo/planning/collision_probability.hpp,
+  // docs/planning.md section 10): an obstacle's predicted entry into the
+  // safety zone (inflated by its spread) is acted on, by a plan or the
+  // reactive action, only when the probability that it really enters the
+  // zone (vehicle radius + margin + its radius, the centre's spread
+  // unscaled) on the predicted trajectory is at least this. 0.05: one
+  // threat in twenty left to the next tick, when the spread is what the
+  // states claim (their consistency: docs/obstacle-state.md); below it the
+  // tick keeps its command and predicts again 0.1 s later with a smaller
+  // spread. 0: every predicted entry is acted on (the zone alone).
+  float act_probability = 0.05f;
 };
 
 struct ExecutionCounters {
@@ -107,6 +119,7 @@ struct ExecutionCounters {
   int obstacles_dropped = 0;
   int zone_reliefs = 0;      // still obstacles whose zone held the vehicle, shrunk to its distance (predicted_obstacle.hpp)
   int truncated_checks = 0;  // a check that ran out of trajectory samples before the goal
+  int unlikely_entries = 0;  // a predicted zone entry below act_probability: not acted on
 };
 
 struct ExecutionOutput {
@@ -115,6 +128,8 @@ struct ExecutionOutput {
   bool has_reference = false;     // following a path: the reference point tracked
   NedPoint reference_point;
   CollisionPrediction prediction;  // line 2 (or the check of line 11)
+  CollisionRisk risk;              // line 2: the largest over the obstacles, and which
+  int risk_obstacle_index = -1;
   ExpandReport last_expand;        // this step's TreeExpand, when one ran
   int waypoint_index = 0;
   ExecutionCommand command = ExecutionCommand::kNone;
@@ -144,6 +159,11 @@ class ExecutionLoop {
   float horizon_s() const { return horizon_s_; }
   float reactive_time_s() const { return reactive_time_s_; }
   const ClRrt& planner() const { return planner_; }
+  // The obstacles the last step checked against (nearest first, zones
+  // relieved): CollisionPrediction::obstacle_index points into these.
+  Span<const PredictedObstacle> checked_obstacles() const {
+    return Span<const PredictedObstacle>(obstacles_.data(), obstacles_.size());
+  }
 
  private:
   void set_nominal_path(const VehicleState& state);

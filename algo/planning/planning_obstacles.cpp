@@ -62,8 +62,28 @@ bool frontal_static_obstacle(const ExpansionResult& r, const VehicleState& state
   *out = PredictedObstacle{};
   out->position = NedPoint{p.x_m + ray.x_m * centre_m, p.y_m + ray.y_m * centre_m, p.z_m + ray.z_m * centre_m};
   out->radius_m = radius_m;
-  out->position_std_m = config.frontal_range_std_fraction * range_m;
+  // Known along the ray to the TTC's precision, across it to the box centre's.
+  out->line_of_sight_ned = ray;
+  out->range_std_m = config.frontal_range_std_fraction * range_m;
+  out->position_std_m = config.frontal_bearing_std_rad * range_m;
+  const float fy_px = static_cast<float>(camera.fy_px > 0.0 ? camera.fy_px : camera.fx_px);
+  const float up_m = r.zones.up_px * range_m / fy_px, down_m = r.zones.down_px * range_m / fy_px;
+  if (up_m < config.frontal_min_passage_m || down_m < config.frontal_min_passage_m) {
+    // A column: its line of sight horizontal (PredictedObstacle).
+    out->column_half_height_m = config.frontal_column_half_height_m;
+    const float h = std::sqrt(ray.x_m * ray.x_m + ray.y_m * ray.y_m);
+    out->line_of_sight_ned = h > 1e-3f ? NedPoint{ray.x_m / h, ray.y_m / h, 0.0f} : NedPoint{};
+  }
   return true;
+}
+
+bool is_moving_obstacle(const ObstacleStateReport& r, const PlanningObstacleConfig& config) {
+  // The velocity's spread: the RMS of its axes, as the obstacle's below.
+  const double vel_std = std::sqrt(std::max(0.0, r.velocity_covariance_ned_m2ps2.trace() / 3.0));
+  if (config.measured_velocity_fraction > 0.0f &&
+      !(vel_std <= config.measured_velocity_fraction * r.prior_speed_std_mps))
+    return false;
+  return !(config.moving_speed_sigmas > 0.0f) || r.velocity_ned_mps.norm() > config.moving_speed_sigmas * vel_std;
 }
 
 std::size_t states_to_obstacles(const ObstacleStateReports& states, const PlanningObstacleConfig& config,
@@ -72,18 +92,32 @@ std::size_t states_to_obstacles(const ObstacleStateReports& states, const Planni
   for (const ObstacleStateReport& r : states) {
     if (n >= capacity) break;
     if (r.bearing_updates == 0 || !r.position_ned_m.allFinite() || !r.velocity_ned_mps.allFinite()) continue;
+    if (!is_moving_obstacle(r, config)) continue;
     PredictedObstacle& o = out[n];
     o.position = NedPoint{static_cast<float>(r.position_ned_m.x()), static_cast<float>(r.position_ned_m.y()),
                           static_cast<float>(r.position_ned_m.z())};
     o.velocity = NedVelocity{static_cast<float>(r.velocity_ned_mps.x()), static_cast<float>(r.velocity_ned_mps.y()),
                              static_cast<float>(r.velocity_ned_mps.z())};
     o.radius_m = std::max(config.min_track_radius_m, static_cast<float>(0.5 * r.size_m));
-    const double pos_var = std::max(0.0, r.position_covariance_ned_m2.trace() / 3.0);
     const double vel_var = std::max(0.0, r.velocity_covariance_ned_m2ps2.trace() / 3.0);
-    o.position_std_m = static_cast<float>(std::sqrt(pos_var));
+    // The spread along the line of sight (the range's) and across it (the
+    // RMS of the two bearing axes): a monocular state is a long, thin cloud.
+    const double range = r.relative_position_ned_m.norm();
+    if (range > 1e-3) {
+      const Eigen::Vector3d u = r.relative_position_ned_m / range;
+      const double along_var = std::max(0.0, u.dot(r.position_covariance_ned_m2 * u));
+      const double across_var = std::max(0.0, (r.position_covariance_ned_m2.trace() - along_var) / 2.0);
+      o.line_of_sight_ned = NedPoint{static_cast<float>(u.x()), static_cast<float>(u.y()), static_cast<float>(u.z())};
+      o.range_std_m = static_cast<float>(std::sqrt(along_var));
+      o.position_std_m = static_cast<float>(std::sqrt(across_var));
+    } else {
+      o.position_std_m = static_cast<float>(std::sqrt(std::max(0.0, r.position_covariance_ned_m2.trace() / 3.0)));
+    }
     o.velocity_std_mps = static_cast<float>(std::sqrt(vel_var));
     o.accel_psd_m2_per_s3 = config.track_accel_psd_m2_per_s3;
-    if (!std::isfinite(o.radius_m) || !std::isfinite(o.position_std_m) || !std::isfinite(o.velocity_std_mps)) continue;
+    if (!std::isfinite(o.radius_m) || !std::isfinite(o.position_std_m) || !std::isfinite(o.range_std_m) ||
+        !std::isfinite(o.velocity_std_mps))
+      continue;
     ++n;
   }
   return n;

@@ -8,11 +8,13 @@
 //   the vehicle. Range Z = closing speed * TTC (as the navigator sizes its
 //   sidestep, docs/avoidance.md), direction through the obstacle box's
 //   centre, radius from the box's extent at that range: the part of the ROI
-//   the free zones of Eq. 8-9 do not cover.
+//   the free zones of Eq. 8-9 do not cover. Its spread: along the ray (the
+//   TTC's) and across it (the bearing's), PredictedObstacle's line of sight.
 // - states_to_obstacles: the world-frame states of the reported tracks
 //   (algo/tracking/obstacle_state_estimator, docs/obstacle-state.md) as
 //   spheres of the estimated size moving at the estimated velocity, their
-//   position and velocity standard deviations from the states' covariances.
+//   position standard deviations along the line of sight (the range's) and
+//   across it, the velocity's, from the states' covariances.
 // - tracks_to_obstacles (the interim adapter, kept selectable): each reported
 //   track of seed 001 III.2 as a sphere on the bearing through its box
 //   centre at a range from its time to contact times the vehicle's closing
@@ -54,8 +56,20 @@ struct PlanningObstacleConfig {
   float default_frontal_range_m = 3.0f;
   float min_closing_speed_mps = 0.3f;
   float min_frontal_radius_m = 0.3f;
-  // The frontal obstacle's position uncertainty: a fraction of its range (TTC error).
+  // The frontal obstacle's position uncertainty: along its ray a fraction
+  // of its range (the TTC's error), across it an angle times the range
+  // (the keypoint hull's centre moves by a few pixels between frames: 0.02
+  // rad is 5 px at the 266 px focal length of a 62 deg ROI in 320 px).
   float frontal_range_std_fraction = 0.2f;
+  float frontal_bearing_std_rad = 0.02f;
+  // The obstacle is taken to go on beyond the ROI's top or bottom when the
+  // free zone there (Eq. 9, at the obstacle's range) is narrower than a gap
+  // the vehicle flies through (its 0.58 m width and the 0.5 m margin on
+  // each side): the camera did not see its end, so it becomes a column of
+  // frontal_column_half_height_m about the detection (taller than the
+  // airspace a small drone uses around it: over or under is no way out).
+  float frontal_min_passage_m = 1.6f;
+  float frontal_column_half_height_m = 20.0f;
   // Tracks (interim): the size of a small drone, the range limits, the
   // uncertainties the adapter admits to.
   float track_size_prior_m = 0.5f;
@@ -65,6 +79,21 @@ struct PlanningObstacleConfig {
   float track_velocity_std_mps = 1.5f;
   float track_accel_psd_m2_per_s3 = 1.0f;
   float min_track_radius_m = 0.15f;  // a state's sphere is never smaller (a small drone's arm)
+  // Which states are moving obstacles for the planner (docs/planning.md,
+  // section 10). A state's velocity is measured once its spread is below
+  // this fraction of the class prior's (the speed prior per axis,
+  // ObstacleClassPrior::speed_std_mps; 0.5: the boxes have taken three
+  // quarters of the prior's variance away; the prior is the report's
+  // prior_speed_std_mps); before, its velocity and, for
+  // a state just born, its range are the priors' and its risk is the
+  // prior's, not the scene's. And it is moving when its speed over ground
+  // exceeds moving_speed_sigmas times that spread (2: 95 %): a state
+  // consistent with standing still is a still object, which the frontal
+  // detector's remembered obstacles stand for (the two methods' division
+  // of labour: seed 000 sees what the vehicle closes on, seed 001 what
+  // moves). 0 for either: every measured state is an obstacle.
+  float measured_velocity_fraction = 0.5f;
+  float moving_speed_sigmas = 2.0f;
 };
 
 // Fills up to `capacity` obstacles at the tick's time; returns how many.
@@ -91,6 +120,8 @@ bool frontal_static_obstacle(const ExpansionResult& r, const VehicleState& state
 // measured by a box are left out.
 std::size_t states_to_obstacles(const ObstacleStateReports& states, const PlanningObstacleConfig& config,
                                 PredictedObstacle* out, std::size_t capacity);
+// The rule above for one state.
+bool is_moving_obstacle(const ObstacleStateReport& state, const PlanningObstacleConfig& config);
 
 // The tracks of `list` (not its frontal entry) into out[0..capacity); returns how many.
 std::size_t tracks_to_obstacles(const ObstacleList& list, const VehicleState& state,

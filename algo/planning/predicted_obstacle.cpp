@@ -27,6 +27,38 @@ float predicted_position_std_m(const PredictedObstacle& o, float t_s) {
   return std::sqrt(o.position_std_m * o.position_std_m + sv * sv + o.accel_psd_m2_per_s3 * t * t * t / 3.0f);
 }
 
+namespace {
+NedPoint scaled_along(const NedPoint& r, const NedPoint& u, float scale);
+}  // namespace
+
+bool has_range_axis(const PredictedObstacle& o) {
+  const NedPoint& u = o.line_of_sight_ned;
+  return o.range_std_m > 0.0f && u.x_m * u.x_m + u.y_m * u.y_m + u.z_m * u.z_m > 0.25f;
+}
+
+float predicted_range_std_m(const PredictedObstacle& o, float t_s) {
+  const float t = std::max(t_s, 0.0f);
+  const float sv = o.velocity_std_mps * t;
+  return std::sqrt(o.range_std_m * o.range_std_m + sv * sv + o.accel_psd_m2_per_s3 * t * t * t / 3.0f);
+}
+
+NedPoint zone_space(const NedPoint& r, const PredictedObstacle& o, float t_s, float base_m, float sigma_multiplier,
+                    float* radius_m) {
+  float R = base_m + sigma_multiplier * predicted_position_std_m(o, t_s);
+  NedPoint q = r;
+  if (has_range_axis(o)) {
+    const float R_along = base_m + sigma_multiplier * predicted_range_std_m(o, t_s);
+    q = scaled_along(q, o.line_of_sight_ned, R / R_along);
+  }
+  if (o.column_half_height_m > 0.0f) {
+    const float R_h = kColumnWidening * R;
+    q.z_m *= R_h / (kColumnStretch * o.column_half_height_m + R_h);
+    R = R_h;
+  }
+  *radius_m = R;
+  return q;
+}
+
 Approach closest_approach(const NedPoint& r0, const NedPoint& r1) {
   const double dx = double(r1.x_m) - r0.x_m, dy = double(r1.y_m) - r0.y_m, dz = double(r1.z_m) - r0.z_m;
   const double dd = dx * dx + dy * dy + dz * dz;
@@ -60,6 +92,12 @@ bool inside_airspace(const NedPoint& p, const Airspace& a, float inset_m) {
 }
 
 namespace {
+
+// r with its component along the unit u multiplied by `scale`.
+NedPoint scaled_along(const NedPoint& r, const NedPoint& u, float scale) {
+  const float a = (r.x_m * u.x_m + r.y_m * u.y_m + r.z_m * u.z_m) * (scale - 1.0f);
+  return NedPoint{r.x_m + a * u.x_m, r.y_m + a * u.y_m, r.z_m + a * u.z_m};
+}
 
 Violation airspace_violation(const NedPoint& p, const Airspace& a, float inset_m) {
   const float altitude_m = -p.z_m;
@@ -101,10 +139,16 @@ ConstraintCheck check_trajectory(Span<const TrajectorySample> samples, Span<cons
     for (std::size_t j = 0; j < obstacles.size(); ++j) {
       const PredictedObstacle& o = obstacles[j];
       const NedPoint ca = predicted_position(o, a.t_s), cb = predicted_position(o, b.t_s);
-      const NedPoint r0{a.position.x_m - ca.x_m, a.position.y_m - ca.y_m, a.position.z_m - ca.z_m};
-      const NedPoint r1{b.position.x_m - cb.x_m, b.position.y_m - cb.y_m, b.position.z_m - cb.z_m};
-      const float R = safety.vehicle_radius_m + safety.margin_m + o.radius_m +
-                      safety.sigma_multiplier * predicted_position_std_m(o, b.t_s) + bow_m;
+      const float base_m = safety.vehicle_radius_m + safety.margin_m + o.radius_m + bow_m;
+      // R is taken at the later sample (the spread grows), and so is the map.
+      float R = 0.0f;
+      const NedPoint r1 = zone_space(
+          NedPoint{b.position.x_m - cb.x_m, b.position.y_m - cb.y_m, b.position.z_m - cb.z_m}, o, b.t_s, base_m,
+          safety.sigma_multiplier, &R);
+      float R_a = 0.0f;
+      const NedPoint r0 = zone_space(
+          NedPoint{a.position.x_m - ca.x_m, a.position.y_m - ca.y_m, a.position.z_m - ca.z_m}, o, b.t_s, base_m,
+          safety.sigma_multiplier, &R_a);
       const float s = first_entry(r0, r1, R);
       if (s < 0.0f) continue;
       const float t = a.t_s + s * dt_s;
@@ -161,18 +205,27 @@ int relieve_zones_holding(const NedPoint& position, const SafetyConfig& safety, 
     const bool still = o.velocity.vx_mps == 0.0f && o.velocity.vy_mps == 0.0f && o.velocity.vz_mps == 0.0f &&
                        o.velocity_std_mps == 0.0f && o.accel_psd_m2_per_s3 == 0.0f;
     if (!still) continue;
-    const float d = distance_m(o.position, position);
     const float fixed_m = safety.vehicle_radius_m + safety.margin_m;
-    const float zone_m = fixed_m + o.radius_m + safety.sigma_multiplier * o.position_std_m;
-    const float allowed_m = d - kZoneReliefSlack_m;
-    if (!(zone_m > allowed_m)) continue;
-    float deficit_m = zone_m - allowed_m;
-    const float from_radius_m = std::min(deficit_m, o.radius_m);
-    o.radius_m -= from_radius_m;
-    deficit_m -= from_radius_m;
-    if (deficit_m > 0.0f && safety.sigma_multiplier > 0.0f)
-      o.position_std_m = std::max(0.0f, o.position_std_m - deficit_m / safety.sigma_multiplier);
-    ++relieved;
+    const NedPoint r{position.x_m - o.position.x_m, position.y_m - o.position.y_m, position.z_m - o.position.z_m};
+    bool holding = false;
+    // In the zone's own space (spheroids and columns, zone_space); the map
+    // depends on the radii, so the shrink is repeated a few times.
+    for (int pass = 0; pass < 4; ++pass) {
+      float zone_m = 0.0f;
+      const NedPoint q = zone_space(r, o, 0.0f, fixed_m + o.radius_m, safety.sigma_multiplier, &zone_m);
+      const float allowed_m = std::sqrt(q.x_m * q.x_m + q.y_m * q.y_m + q.z_m * q.z_m) - kZoneReliefSlack_m;
+      if (!(zone_m > allowed_m)) break;
+      holding = true;
+      float deficit_m = zone_m - allowed_m;
+      const float from_radius_m = std::min(deficit_m, o.radius_m);
+      o.radius_m -= from_radius_m;
+      deficit_m -= from_radius_m;
+      if (deficit_m > 0.0f && safety.sigma_multiplier > 0.0f) {
+        o.position_std_m = std::max(0.0f, o.position_std_m - deficit_m / safety.sigma_multiplier);
+        o.range_std_m = std::max(0.0f, o.range_std_m - deficit_m / safety.sigma_multiplier);
+      }
+    }
+    if (holding) ++relieved;
   }
   return relieved;
 }

@@ -13,7 +13,19 @@
 // Safety zone (the constraint): the vehicle centre p(t) must keep
 //   |p(t) - c(t)| >= R(t) = r_v + margin + r_o + k sigma(t)
 // sigma is applied isotropically (the largest axis' value is the caller's
-// to give): a sphere, not the ellipsoid, which is conservative.
+// to give): a sphere, not the ellipsoid, which is conservative. With a
+// line of sight u and a range spread sigma_a (a monocular obstacle: its
+// range known to tens of per cent, its bearing to a fraction of a degree)
+// the zone is the spheroid of semi-axes R_a = r_v + margin + r_o + k sigma_a
+// along u and R_c = r_v + margin + r_o + k sigma_c across it, which
+// contains the sphere of radius r_v + margin + r_o swept over the k-sigma
+// ellipsoid (a Minkowski sum of a ball and an ellipsoid lies inside the
+// ellipsoid of the summed semi-axes). Scaling the relative position's
+// component along u by R_c / R_a maps the spheroid onto the sphere of
+// radius R_c, and the map is linear, so the continuous chord check below
+// holds unchanged in the scaled space. A column (column_half_height_m) is
+// scaled once more, vertically, by R_h / c with R_h = kColumnWidening R_c
+// and c = kColumnStretch H + R_h, against a sphere of radius R_h.
 //
 // Continuous check (not only at samples): between two samples the
 // vehicle's relative position to a linearly moving obstacle is taken linear,
@@ -38,13 +50,43 @@ struct PredictedObstacle {
   NedPoint position;     // centre now
   NedVelocity velocity;  // linear motion model
   float radius_m = 0.5f;
-  float position_std_m = 0.0f;
+  float position_std_m = 0.0f;  // across the line of sight (every axis when it has none)
   float velocity_std_mps = 0.0f;
   float accel_psd_m2_per_s3 = 0.0f;
+  // A monocular position is known across the line of sight to the bearing's
+  // precision and along it to the range's: line_of_sight_ned is the unit
+  // direction from the observer to the obstacle (zero: none, the spread is
+  // position_std_m on every axis) and range_std_m the standard deviation
+  // along it (replacing position_std_m on that axis; growth as below).
+  NedPoint line_of_sight_ned;
+  float range_std_m = 0.0f;
+  // A vertical column (a pillar, a pole, a tree whose ends the camera did
+  // not see): half its height (m) about `position`; 0: a sphere. Its zone
+  // is the spheroid below, with the vertical semi-axis kColumnStretch
+  // times this and the horizontal ones kColumnWidening times the sphere's:
+    // (plus the horizontal semi-axis, so that a short column is no thinner
+  // than a sphere): that spheroid holds the cylinder of the zone's radius
+  // and this half height (R^2 / a^2 + H^2 / c^2 <= 1 with
+  // a = R / sqrt(1 - 1/9), c >= 3 H).
+  // The line of sight of a column is horizontal (the caller's).
+  float column_half_height_m = 0.0f;
 };
+inline constexpr float kColumnStretch = 3.0f;
+inline constexpr float kColumnWidening = 1.0606602f;  // 1 / sqrt(1 - 1 / 3^2)
 
 NedPoint predicted_position(const PredictedObstacle& o, float t_s);
 float predicted_position_std_m(const PredictedObstacle& o, float t_s);
+// True when the obstacle has a line of sight and a range spread of its own.
+bool has_range_axis(const PredictedObstacle& o);
+// The relative position r (vehicle minus obstacle centre) in the space
+// where the obstacle's zone at time t is the sphere of radius *radius_m
+// (the spheroid scalings above; identity for a plain sphere). `base_m`:
+// the zone's radius before the spread (r_v + margin + r_o, and the bow).
+NedPoint zone_space(const NedPoint& r, const PredictedObstacle& o, float t_s, float base_m, float sigma_multiplier,
+                    float* radius_m);
+// The standard deviation along the line of sight at t (s): range_std_m
+// grown as predicted_position_std_m grows position_std_m.
+float predicted_range_std_m(const PredictedObstacle& o, float t_s);
 
 struct SafetyConfig {
   float vehicle_radius_m = 0.3f;  // a 0.5 m-class multirotor with props

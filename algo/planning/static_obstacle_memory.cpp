@@ -10,8 +10,19 @@ void StaticObstacleMemory::observe(const PredictedObstacle& obstacle, double t_s
   still.velocity = NedVelocity{};
   for (std::size_t i = 0; i < count_; ++i) {
     Entry& e = entries_[i];
-    if (distance_m(e.obstacle.position, still.position) < e.obstacle.radius_m + still.radius_m) {
+    // A column overlaps what stands within its radii horizontally.
+    const bool column = e.obstacle.column_half_height_m > 0.0f || still.column_half_height_m > 0.0f;
+    const float dx = e.obstacle.position.x_m - still.position.x_m, dy = e.obstacle.position.y_m - still.position.y_m;
+    const float apart_m = column ? std::sqrt(dx * dx + dy * dy) : distance_m(e.obstacle.position, still.position);
+    if (apart_m < e.obstacle.radius_m + still.radius_m) {
       still.radius_m = std::max(still.radius_m, e.obstacle.radius_m);
+      if (e.obstacle.column_half_height_m > still.column_half_height_m) {
+        // Once seen as a column, it stays one (the newer, nearer view may see less of it).
+        still.column_half_height_m = e.obstacle.column_half_height_m;
+        const NedPoint& u = still.line_of_sight_ned;
+        const float h = std::sqrt(u.x_m * u.x_m + u.y_m * u.y_m);
+        still.line_of_sight_ned = h > 1e-3f ? NedPoint{u.x_m / h, u.y_m / h, 0.0f} : NedPoint{};
+      }
       e.obstacle = still;
       e.seen_s = t_s;
       return;

@@ -8,9 +8,10 @@
 // out of sight). So each detection is remembered in the world frame:
 //
 //   observe(o, t): a sphere that overlaps a remembered one (centre distance
-//     below the sum of the radii) replaces it (the newer is from closer, so
-//     its range is the better one, and its radius is at least the old
-//     one's); otherwise it is added, replacing the oldest when full
+//     below the sum of the radii; horizontal distance when either is a
+//     column) replaces it (the newer is from closer, so its range is the
+//     better one, and its radius is at least the old one's; a column stays
+//     a column); otherwise it is added, replacing the oldest when full
 //     (counted).
 //   fill(t): every sphere seen within forget_after_s.
 //

@@ -262,6 +262,7 @@ void ObstacleStateEstimator::report(const VehicleState& vehicle, double t_s, Obs
     r.bearing_updates = s.bearing_updates;
     r.expansion_updates = s.expansion_updates;
     r.age_s = t_s - s.birth_t_s;
+    r.prior_speed_std_mps = prior_of(s.object_class).speed_std_mps;
     r.measured = s.measured;
     out->push_back(r);
   }

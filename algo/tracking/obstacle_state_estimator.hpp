@@ -189,6 +189,7 @@ struct ObstacleStateReport {
   int bearing_updates = 0;         // box updates since the state's birth
   int expansion_updates = 0;       // cue-b updates since its birth
   double age_s = 0.0;              // since its birth
+  double prior_speed_std_mps = 0.0;  // its class's speed prior (ObstacleClassPrior::speed_std_mps)
   bool measured = false;           // updated with a box this step
 };
 

@@ -311,3 +311,37 @@ TEST_CASE("planning: the execution loop is deterministic for a seed") {
   CHECK(std::memcmp(&la.final_position, &lb.final_position, sizeof la.final_position) == 0);
   CHECK(la.counters.plans == lb.counters.plans);
 }
+
+TEST_CASE("planning: a zone entry that is unlikely is not acted on; a likely one is") {
+  // A still obstacle 20 m ahead, 4 m to the side, known to 2 m: its
+  // 2-sigma zone (0.3 + 0.5 + 0.5 + 4 = 5.3 m) reaches the straight leg,
+  // but the chance that it is really within 1.3 m of the leg is small.
+  PredictedObstacle o = obstacle(20, 4, -10, 0);
+  o.position_std_m = 2.0f;
+  static Scene scene;
+  REQUIRE(scene.load(kStart, &kGoal, 1));
+  const ExecutionOutput out = scene.loop.step(kStart, Span<const PredictedObstacle>(&o, 1));
+  CHECK(out.prediction.violation == Violation::kObstacle);  // the zone is entered...
+  CHECK_FALSE(out.prediction.collision);                   // ...but not acted on
+  CHECK(out.risk.probability < ExecutionConfig{}.act_probability);
+  CHECK(out.status == ExecutionStatus::kFollowing);
+  CHECK(scene.loop.counters().unlikely_entries == 1);
+  CHECK(scene.loop.counters().plans == 0);
+  // With every entry acted on (act_probability 0) the same scene plans.
+  ExecutionConfig every;
+  every.act_probability = 0.0f;
+  static Scene zone_only(every);
+  REQUIRE(zone_only.load(kStart, &kGoal, 1));
+  const ExecutionOutput planned = zone_only.loop.step(kStart, Span<const PredictedObstacle>(&o, 1));
+  CHECK(planned.prediction.collision);
+  CHECK(planned.status != ExecutionStatus::kFollowing);
+  // On the leg itself, the same spread: likely, acted on.
+  PredictedObstacle ahead = obstacle(20, 0.5f, -10, 0);
+  ahead.position_std_m = 2.0f;
+  static Scene likely;
+  REQUIRE(likely.load(kStart, &kGoal, 1));
+  const ExecutionOutput acted = likely.loop.step(kStart, Span<const PredictedObstacle>(&ahead, 1));
+  CHECK(acted.risk.probability >= ExecutionConfig{}.act_probability);
+  CHECK(acted.prediction.collision);
+  CHECK(acted.status != ExecutionStatus::kFollowing);
+}
