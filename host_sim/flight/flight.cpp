@@ -270,8 +270,11 @@ struct FlightLoop {
   ExecutionStatus last_plan_status = ExecutionStatus::kIdle;
   DecisionSource last_source = DecisionSource::kMission;
 
+  std::uint32_t last_state_id_logged = 0;  // states are logged once, at their first report (ids grow)
+
   bool run_tick(int tick);  // false when the flight has ended
   void record_planner(double t);
+  void record_state_births(double t);
   void score_flag(double t, bool flag, const NearestObject& nearest, const ExpansionResult& r);
 };
 
@@ -313,10 +316,77 @@ void FlightLoop::record_planner(double t) {
       (out.status == ExecutionStatus::kPlanned || out.status == ExecutionStatus::kCommitted ||
        out.status == ExecutionStatus::kReplanned || out.status == ExecutionStatus::kReactive ||
        out.status == ExecutionStatus::kNoPath))
-    log.add(t, "planner %s obstacles=%zu nodes=%d predicted=%s in_s=%.2f", to_string(out.status),
+  {
+    log.add(t, "planner %s obstacles=%zu nodes=%d predicted=%s in_s=%.2f risk=%.3f", to_string(out.status),
             app.plan_obstacles().size(), out.last_expand.nodes_used, to_string(out.prediction.violation),
-            out.prediction.time_s);
+            out.prediction.time_s, out.risk.probability);
+    // The obstacle predicted, as the planner sees it relative to the vehicle now.
+    const Span<const PredictedObstacle> seen = app.planner()->checked_obstacles();
+    const int k = out.prediction.obstacle_index;
+    if (out.prediction.violation == Violation::kObstacle && k >= 0 && std::size_t(k) < seen.size()) {
+      const PredictedObstacle& o = seen[std::size_t(k)];
+      const double* p = model.state().position_ned_m;
+      // The true object nearest that centre (box surface distance) and its distance from the vehicle.
+      int nearest = -1;
+      double nearest_m = 1e9, vehicle_m = 0.0;
+      auto box_distance = [](const WorldBox& b, double x, double y, double z) {
+        const double dx = std::max({b.min.x - x, 0.0, x - b.max.x}), dy = std::max({b.min.y - y, 0.0, y - b.max.y});
+        const double dz = std::max({b.min.z - z, 0.0, z - b.max.z});
+        return std::sqrt(dx * dx + dy * dy + dz * dz);
+      };
+      for (std::size_t i = 0; i < world.objects.size(); ++i) {
+        const WorldBox b = object_bounds(world.objects[i], t);
+        const double gap_m = box_distance(b, o.position.x_m, o.position.y_m, o.position.z_m);
+        if (gap_m < nearest_m) {
+          nearest_m = gap_m;
+          nearest = static_cast<int>(i);
+          vehicle_m = box_distance(b, p[0], p[1], p[2]);
+        }
+      }
+      log.add(t, "  obstacle %d at (%.2f %.2f %.2f) m from the vehicle, velocity (%.2f %.2f %.2f) m/s, radius %.2f m, "
+                 "sigma %.2f m %.2f m/s; nearest true object %d, %.2f m from its surface, %.2f m from the vehicle",
+              k, o.position.x_m - p[0], o.position.y_m - p[1], o.position.z_m - p[2], o.velocity.vx_mps,
+              o.velocity.vy_mps, o.velocity.vz_mps, o.radius_m, o.position_std_m, o.velocity_std_mps, nearest,
+              nearest_m, vehicle_m);
+    }
+  }
   last_plan_status = out.status;
+}
+
+// Each new obstacle state once, against the true object nearest its line
+// of sight (by angle from the vehicle): whose it is, and its range error.
+void FlightLoop::record_state_births(double t) {
+  const double* p = model.state().position_ned_m;
+  for (const ObstacleStateReport& r : app.obstacle_states()) {
+    if (r.track_id <= last_state_id_logged) continue;
+    last_state_id_logged = r.track_id;
+    const double range = r.relative_position_ned_m.norm();
+    if (!(range > 0.0)) continue;
+    int best = -1;
+    double best_cos = -2.0, true_range = 0.0;
+    for (std::size_t i = 0; i < world.objects.size(); ++i) {
+      const WorldBox b = object_bounds(world.objects[i], t);
+      const double dx = (b.min.x + b.max.x) / 2 - p[0], dy = (b.min.y + b.max.y) / 2 - p[1],
+                   dz = (b.min.z + b.max.z) / 2 - p[2];
+      const double n = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double c = (dx * r.relative_position_ned_m.x() + dy * r.relative_position_ned_m.y() +
+                        dz * r.relative_position_ned_m.z()) / (n * range);
+      if (c > best_cos) {
+        best_cos = c;
+        best = static_cast<int>(i);
+        true_range = n;
+      }
+    }
+    log.add(t, "state %u range %.2f m (std %.2f) speed %.2f m/s; nearest line of sight: object %d %s at %.1f deg, "
+               "%.2f m", r.track_id, range, r.range_std_m, r.velocity_ned_mps.norm(), best,
+            best >= 0 ? (world.objects[std::size_t(best)].velocity_mps.x != 0.0 ||
+                                 world.objects[std::size_t(best)].velocity_mps.y != 0.0 ||
+                                 world.objects[std::size_t(best)].velocity_mps.z != 0.0
+                             ? "moving"
+                             : "still")
+                      : "-",
+            std::acos(std::clamp(best_cos, -1.0, 1.0)) * 57.29578, true_range);
+  }
 }
 
 bool FlightLoop::run_tick(int tick) {
@@ -347,6 +417,7 @@ bool FlightLoop::run_tick(int tick) {
   log_navigation(t, nav, sink.events, app.navigator(), &last_phase, &log);
   if (options.keep_samples) result->samples.push_back(flight_sample(t, model.state(), nav.phase, flag, nearest, r));
   record_planner(t);
+  record_state_births(t);
   const bool ended = fly_period(world, timing, options, &model, vehicle->feed, &outcome, result, &log);
   result->duration_s = model.state().t_s;
   return !ended;
