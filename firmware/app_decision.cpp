@@ -150,6 +150,9 @@ void DetectionApp::navigate(double now, bool stale, FaultReaction reaction, cons
   d.perception_stale = stop;
   d.planner = plan_.in_force();
   d.navigator = &out;
+  const ExpansionResult& frontal = detector_.last();
+  if (frontal.obstacle && frontal.ttc_s > 0.0 && std::isfinite(frontal.ttc_s))
+    d.frontal_ttc_s = static_cast<float>(frontal.ttc_s);
   last_decision_ = decide(d, branches);
   ++counters_.decisions[static_cast<std::size_t>(last_decision_.source)];
   // The planner flies: the navigator's sidestep and return are stale.

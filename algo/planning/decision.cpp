@@ -59,6 +59,18 @@ bool is_hover_phase(NavPhase phase) {
          phase == NavPhase::kBackward;
 }
 
+namespace {
+
+constexpr float kNoThreat = 1e30f;
+
+// The branches 2-4 in their rank, each with its threat time (kNoThreat: none).
+struct Candidate {
+  DecisionSource source;
+  float threat_s;
+};
+
+}  // namespace
+
 Decision decide(const DecisionInput& in, const DecisionBranches& branches) {
   Decision d;
   if (branches.hover && (in.hover_condition || in.perception_stale)) {
@@ -72,24 +84,30 @@ Decision decide(const DecisionInput& in, const DecisionBranches& branches) {
     }
     return d;
   }
+  Candidate candidates[3];
+  int n = 0;
   if (in.planner != nullptr) {
-    if (branches.reactive && in.planner->command == ExecutionCommand::kReactiveHold) {
-      d.source = DecisionSource::kReactive;
-      d.velocity = in.planner->velocity_setpoint;
-      return d;
-    }
-    if (branches.replanned_path && in.planner->command == ExecutionCommand::kPlannedPath) {
-      d.source = DecisionSource::kReplannedPath;
-      d.velocity = in.planner->velocity_setpoint;
-      return d;
-    }
+    const CollisionPrediction& p = in.planner->prediction;
+    if (branches.reactive && in.planner->command == ExecutionCommand::kReactiveHold)
+      candidates[n++] = Candidate{DecisionSource::kReactive, p.collision ? p.time_s : 0.0f};
+    if (branches.replanned_path && in.planner->command == ExecutionCommand::kPlannedPath)
+      candidates[n++] = Candidate{DecisionSource::kReplannedPath, p.collision ? p.time_s : 0.0f};
   }
   if (in.navigator == nullptr) {
     d.source = DecisionSource::kHover;  // nothing to fly: hold
     return d;
   }
-  d.source = branches.free_zone && is_free_zone_phase(in.navigator->phase) ? DecisionSource::kFreeZone
-                                                                           : DecisionSource::kMission;
+  if (branches.free_zone && is_free_zone_phase(in.navigator->phase))
+    candidates[n++] = Candidate{DecisionSource::kFreeZone, in.frontal_ttc_s >= 0.0f ? in.frontal_ttc_s : kNoThreat};
+  // The soonest threat; the rank (the order above) breaks ties.
+  int best = -1;
+  for (int i = 0; i < n; ++i)
+    if (best < 0 || candidates[i].threat_s < candidates[best].threat_s) best = i;
+  d.source = best >= 0 ? candidates[best].source : DecisionSource::kMission;
+  if (d.source == DecisionSource::kReactive || d.source == DecisionSource::kReplannedPath) {
+    d.velocity = in.planner->velocity_setpoint;
+    return d;
+  }
   d.velocity = in.navigator->velocity.velocity;
   d.yaw_rate_radps = in.navigator->velocity.yaw_rate_radps;
   return d;

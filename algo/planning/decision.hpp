@@ -1,6 +1,9 @@
 // The one decision of the module: which of the avoidance layers flies this
-// tick, in a fixed priority order (docs/architecture.md "Decision",
-// docs/planning.md section 9):
+// tick (docs/architecture.md "Decision", docs/planning.md sections 9-10).
+// The hover comes first; among the avoidance branches 2-4 the most urgent
+// threat decides, by its time to contact (the planner's predicted
+// collision time; the frontal detector's TTC for the free zone); equal
+// times, or no threat time, fall back on this rank:
 //
 //   1 hover         the size-expansion hover condition holds (seed 000,
 //                   section 4, Algorithm 3 line 31: ObAreaRatio > 2 and
@@ -17,6 +20,15 @@
 //                   navigator's episode: sidestep, its hover, backward)
 //   5 mission       the navigator's mission path (Eq. 10-12)
 //
+// Threat times: the reactive action answers the collision its prediction
+// found (its time), the replanned path the collision predicted on it; a
+// hold or a path without one is the answer to every known threat (the
+// frontal obstacle among them, remembered by the plan task) and keeps its
+// rank (time 0). The free
+// zone the frontal obstacle's TTC while the navigator is in its maneuver
+// (no flag this tick: no time). So a free-zone sidestep from an obstacle
+// 0.8 s ahead flies before a reactive climb from an intruder 1.5 s away,
+// and the reverse.
 // A policy switches branches off (the encounters comparison,
 // docs/closed-loop.md); the mission is always there. Pure: inputs in, one
 // setpoint out, no state.
@@ -55,6 +67,7 @@ struct DecisionInput {
   bool perception_stale = false;   // no detector result for max_detection_age_s
   const ExecutionOutput* planner = nullptr;  // null: the planner does not run
   const NavigatorOutput* navigator = nullptr;  // required
+  float frontal_ttc_s = -1.0f;  // the detector's TTC when it flags an obstacle this tick, else < 0
 };
 
 struct Decision {

@@ -1,6 +1,7 @@
-// The decision's priority table (algo/planning/decision.hpp,
-// docs/architecture.md "Decision"): each branch wins over every one below
-// it, and a policy's switched-off branches fall through to the next.
+// The decision (algo/planning/decision.hpp, docs/architecture.md
+// "Decision"): the hover first; the soonest threat among the avoidance
+// branches, with the rank for equal or absent threat times; a policy's
+// switched-off branches fall through to the next.
 #include <doctest/doctest.h>
 
 #include <initializer_list>
@@ -146,4 +147,32 @@ TEST_CASE("planning:decision without TreeExpand the loop reacts on any predicted
   const ExecutionOutput clear = loop.step(start, Span<const PredictedObstacle>());
   CHECK(clear.command == ExecutionCommand::kMissionSegment);
   CHECK(loop.counters().plans == 0);
+}
+
+TEST_CASE("planning:decision the soonest threat orders the reactive action, the replanned path and the free zone") {
+  const NavigatorOutput nav = navigator(NavPhase::kAvoiding, 2.0f);
+  ExecutionOutput react = planner(ExecutionCommand::kReactiveHold, 0.0f, -0.7f);
+  react.prediction.collision = true;
+  react.prediction.time_s = 1.5f;  // an intruder 1.5 s away
+  DecisionInput in;
+  in.planner = &react;
+  in.navigator = &nav;
+  in.frontal_ttc_s = 0.8f;  // the frontal obstacle 0.8 s ahead: sooner
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kFreeZone);
+  in.frontal_ttc_s = 2.5f;  // later than the intruder
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kReactive);
+  in.frontal_ttc_s = -1.0f;  // no flag this tick: the rank
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kReactive);
+  // A replanned path with a collision predicted on it 3 s ahead yields to a frontal obstacle 1 s ahead.
+  ExecutionOutput path = planner(ExecutionCommand::kPlannedPath, 3.0f, 0.0f);
+  path.prediction.collision = true;
+  path.prediction.time_s = 3.0f;
+  in.planner = &path;
+  in.frontal_ttc_s = 1.0f;
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kFreeZone);
+  // Without a collision predicted on it, the path answers every known threat: it keeps its rank.
+  path.prediction.collision = false;
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kReplannedPath);
+  in.frontal_ttc_s = -1.0f;
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kReplannedPath);
 }
