@@ -149,6 +149,35 @@ CollisionPrediction ExecutionLoop::check_pending(const VehicleState& state, bool
   return p;
 }
 
+void ExecutionLoop::gate_by_risk(CollisionPrediction* p, CollisionRisk* risk, int* risk_index) {
+  if (!p->collision || p->violation != Violation::kObstacle) return;
+  // The decision under uncertainty: how likely is the entry the inflated
+  // zone predicts? (scratch_ holds the predicted trajectory.)
+  for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    const CollisionRisk r = collision_risk(scratch_.span(), obstacles_[j], safety_.vehicle_radius_m + safety_.margin_m);
+    if (r.probability > risk->probability) {
+      *risk = r;
+      *risk_index = static_cast<int>(j);
+    }
+  }
+  if (risk->probability < config_.act_probability) {
+    ++counters_.unlikely_entries;
+    p->collision = false;  // kept as predicted in violation / time for the log
+  }
+}
+
+bool ExecutionLoop::mission_segment_clear(const VehicleState& state) {
+  if (waypoint_index_ >= static_cast<int>(waypoints_.size())) return false;
+  const NedPoint goal = waypoints_[static_cast<std::size_t>(waypoint_index_)];
+  CollisionPrediction p =
+      predict_collision(model_, state, state.position, Span<const NedPoint>(&goal, 1), 0, planner_config_.cruise_speed_mps,
+                        planner_config_.arrival_radius_m, obstacles_.span(), safety_, airspace_, horizon_s_, scratch_);
+  CollisionRisk risk;
+  int index = -1;
+  gate_by_risk(&p, &risk, &index);
+  return !p.collision;
+}
+
 ExecutionOutput ExecutionLoop::step(const VehicleState& state, Span<const PredictedObstacle> obstacles) {
   ExecutionOutput out;
   out.waypoint_index = waypoint_index_;
@@ -234,22 +263,7 @@ ExecutionOutput ExecutionLoop::step(const VehicleState& state, Span<const Predic
       out.prediction = predict_collision_hold(model_, state, hold_command_, obstacles_.span(), safety_, airspace_,
                                               horizon_s_, scratch_);
     }
-    if (out.prediction.collision && out.prediction.violation == Violation::kObstacle) {
-      // The decision under uncertainty: how likely is the entry the
-      // inflated zone predicts? (scratch_ holds the predicted trajectory.)
-      for (std::size_t j = 0; j < obstacles_.size(); ++j) {
-        const CollisionRisk r = collision_risk(scratch_.span(), obstacles_[j],
-                                               safety_.vehicle_radius_m + safety_.margin_m);
-        if (r.probability > out.risk.probability) {
-          out.risk = r;
-          out.risk_obstacle_index = static_cast<int>(j);
-        }
-      }
-      if (out.risk.probability < config_.act_probability) {
-        ++counters_.unlikely_entries;
-        out.prediction.collision = false;  // kept as predicted in violation / time for the log
-      }
-    }
+    gate_by_risk(&out.prediction, &out.risk, &out.risk_obstacle_index);
     // A limit the held reaction will reach later is no collision to react
     // to: the branches below plan from the hold.
     const bool own_limit_ahead = !has_committed_ && reacting_ && out.prediction.violation == Violation::kAltitude;
@@ -272,6 +286,14 @@ ExecutionOutput ExecutionLoop::step(const VehicleState& state, Span<const Predic
       out.status = ExecutionStatus::kReactive;
     } else if (!config_.tree_expand_enabled && !has_committed_) {
       set_nominal_path(state);  // reactive only: back on the mission's segment once clear
+      out.status = ExecutionStatus::kFollowing;
+    } else if (!has_committed_ && !out.prediction.collision && mission_segment_clear(state)) {
+      // Held (after a reaction or a failed plan) with nothing likely ahead:
+      // the mission's segment is taken again when it is clear as well, so
+      // that a plan that cannot be made (the vehicle at the edge of a
+      // zone) does not hold the vehicle for ever.
+      set_nominal_path(state);
+      ++counters_.mission_resumes;
       out.status = ExecutionStatus::kFollowing;
     } else if (out.prediction.collision || !has_committed_) {
       // (b) Lines 6-9.

@@ -14,6 +14,12 @@
 //   15:    else send the path                      kCommitted: it becomes the committed path
 //   19:  until the waypoint sequence is finished  waypoints advance within waypoint_tolerance_m; kDone
 //
+// Under uncertainty (docs/planning.md section 10): a predicted entry into
+// an obstacle's zone is a collision for lines 3-9 only when its
+// probability (collision_probability.hpp) is at least act_probability;
+// and a held vehicle with nothing likely ahead takes the mission's segment
+// again when that is clear too (no plan needed to leave a hold).
+//
 // Choices and departures:
 // - Between waypoints the committed path starts as the straight segment to
 //   the next waypoint (the mission's own path); TreeExpand runs only when a
@@ -120,6 +126,7 @@ struct ExecutionCounters {
   int zone_reliefs = 0;      // still obstacles whose zone held the vehicle, shrunk to its distance (predicted_obstacle.hpp)
   int truncated_checks = 0;  // a check that ran out of trajectory samples before the goal
   int unlikely_entries = 0;  // a predicted zone entry below act_probability: not acted on
+  int mission_resumes = 0;   // held with nothing likely ahead: the mission's segment taken again
 };
 
 struct ExecutionOutput {
@@ -171,6 +178,12 @@ class ExecutionLoop {
   bool plan(const VehicleState& state, ExpandReport& report);
   void react(const VehicleState& state, const CollisionPrediction& p);
   CollisionPrediction check_pending(const VehicleState& state, bool& ok);
+  // A predicted obstacle entry below act_probability is no collision (the
+  // risk and its obstacle written); scratch_ holds the trajectory.
+  void gate_by_risk(CollisionPrediction* p, CollisionRisk* risk, int* risk_index);
+  // The mission's segment from here to the current waypoint, predicted:
+  // no likely collision (gate_by_risk) within the horizon.
+  bool mission_segment_clear(const VehicleState& state);
 
   VehicleModel model_;
   ClRrtConfig planner_config_;

@@ -166,7 +166,8 @@ TEST_CASE("planning: a reactive climb that reaches its height limit levels off a
   REQUIRE(out.velocity_setpoint.vz_mps < 0.0f);  // climbs
   // GIVEN the obstacle gone (the frontal detector stops flagging once the
   // vehicle brakes) WHEN the loop steps on THEN the climb is never reversed
-  // by its own ceiling, and the loop leaves the reaction for a plan.
+  // by its own ceiling, and the loop leaves the reaction: for a plan, or,
+  // with nothing ahead, for the mission's segment again.
   VehicleState s = kStart;
   bool planned = false;
   for (int tick = 0; tick < 60; ++tick) {
@@ -178,7 +179,7 @@ TEST_CASE("planning: a reactive climb that reaches its height limit levels off a
     CHECK(-s.position.z_m <= ceiling.max_altitude_m);
     if (out.status == ExecutionStatus::kPlanned || out.status == ExecutionStatus::kCommitted) planned = true;
   }
-  CHECK(planned);
+  CHECK((planned || local.loop.counters().mission_resumes >= 1));
   CHECK(local.loop.counters().reactive_actions == 1);
   CHECK(local.loop.has_committed());
 }
