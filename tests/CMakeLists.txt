@@ -161,11 +161,13 @@ add_test(NAME loom_flight_replay
 set_tests_properties(loom_flight_replay PROPERTIES TIMEOUT 600)
 
 # loom_flight flown end to end against `loom_sim sitl` (docs/sitl.md,
-# "End-to-end flights"): the four scenario flights, PX4's rules against the
+# "End-to-end flights"): the six scenario flights (a moving intruder among
+# them, with the full decision), PX4's rules against the
 # unmodified program, and link loss. Real time: each case is one flight of
 # 6-19 s on its own UDP port. Cross builds (qemu) and sanitizer builds skip
 # them (77), saying so.
-set(LOOM_SITL_FLIGHTS px4_demo px4_hanging ardupilot_demo ardupilot_hanging px4_no_prestream px4_stream_stop)
+set(LOOM_SITL_FLIGHTS px4_demo px4_hanging ardupilot_demo ardupilot_hanging px4_intruder ardupilot_intruder
+    px4_no_prestream px4_stream_stop)
 set(LOOM_SITL_PORT 14610)
 foreach(flight IN LISTS LOOM_SITL_FLIGHTS)
   add_test(NAME loom_flight_sitl_${flight}

@@ -94,6 +94,10 @@ int run_fly_command(const CliArgs& args, const std::string& default_data_dir) {
     if (!parse_decision_policy(args.get("--policy", "").c_str(), &options.app.decision_policy))
       return command_error("fly", "--policy takes straight, reactive_only, free_zone_only or full", 2);
     set_planner_for_scenario(scenario, &options.app);
+    // The planner's moving obstacles come from the motion and track tasks,
+    // as on board (loom_flight's motion=1): they run with it.
+    options.keep_motion = fw::DetectionApp::uses_planner(options.app.decision_policy);
+    options.app.motion_enabled = options.keep_motion;
   }
   // The output folder is proved writable and claimed, and every record's
   // name checked, before the flight, not after it.

@@ -1,6 +1,8 @@
 // See flight_binary.hpp.
 #include "host_sim/sitl/flight_binary.hpp"
 
+#include <algorithm>
+
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -32,6 +34,11 @@ FlightBinaryArgs flight_binary_args_for(const Scenario& scenario) {
   if (scenario.kind == ScenarioKind::kStraight) args.mission = scenario.waypoints_ned;
   args.cruise_speed_mps = scenario.cruise_speed_mps;
   args.hold_s = scenario.hold_duration_s;
+  if (scenario.world.environment.kind == EnvironmentKind::kOutdoor) {
+    double highest_m = -scenario.start_ned.z_m;
+    for (const NedPoint& p : scenario.waypoints_ned) highest_m = std::max(highest_m, double(-p.z_m));
+    args.max_altitude_m = highest_m + kOutdoorClimbRoom_m;
+  }
   return args;
 }
 
@@ -60,6 +67,7 @@ std::vector<std::string> flight_binary_arguments(const FlightBinaryArgs& a) {
     words.insert(words.end(), {"--hold_s", number(a.hold_s)});
   }
   if (a.rc_enable_channel > 0) words.insert(words.end(), {"--rc_enable_channel", std::to_string(a.rc_enable_channel)});
+  if (a.max_altitude_m > 0.0) words.insert(words.end(), {"--max_altitude_m", number(a.max_altitude_m)});
   return words;
 }
 

@@ -33,7 +33,14 @@ struct FlightBinaryArgs {
   double hold_s = 0.0;                  // hover scenarios: the hold's duration
   std::string policy = "free_zone_only";  // loom_flight's `policy` (parse_decision_policy)
   int rc_enable_channel = 0;            // the pilot's enable switch the simulated RC reports (0: none)
+  // loom_flight's max_altitude_m; 0: not passed (its 3 m default, a room's).
+  // Outdoors: the highest waypoint + kOutdoorClimbRoom_m.
+  double max_altitude_m = 0.0;
 };
+// Room above an outdoor mission for the reactive climb and a planned
+// detour (m): the encounters' airspace, 15 m over a 6 m mission
+// (docs/closed-loop.md, "Encounters").
+inline constexpr double kOutdoorClimbRoom_m = 9.0;
 
 // The scenario's camera for loom_flight: its size, rate and diagonal field
 // of view (both name it fov_diag_deg); its mission and cruise speed, or its hold.
@@ -43,8 +50,8 @@ std::string mission_text(const std::vector<NedPoint>& waypoints);
 
 // --camera stream:PATH --link udp://:PORT --autopilot A --mode fly --width W
 // --height H --fps F --fov_diag_deg D --policy P, then --mission X,Y,Z;...
-// --cruise_speed_mps V (straight) or --hold_s S (hover), without the
-// program's name.
+// --cruise_speed_mps V (straight) or --hold_s S (hover), --max_altitude_m
+// A when set, without the program's name.
 std::vector<std::string> flight_binary_arguments(const FlightBinaryArgs& args);
 
 // The loom_flight beside the running executable (/proc/self/exe's folder).

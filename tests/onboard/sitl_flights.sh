@@ -98,6 +98,14 @@ case "$kind" in
     expect 'autopilot: [a-z0-9]+ fly, control active, link up' "loom_flight in control at the end"
     expect 'bad_crc=0 ' "a clean link"
     ;;
+  intruder)
+    # A crossing intruder with the full decision: the motion and track tasks,
+    # the obstacle states and the planner through the real program.
+    run_sitl "$ap" "$src/host_sim/scenarios/intruder.scn" --flight-binary "$loom_flight" --policy full
+    [[ $rc -eq 0 ]] || fail "exit $rc, not 0"
+    expect '^RESULT: success reason=goal_reached .* refusals=0 failsafes=0 setpoint_timeouts=0 violations=0' "the goal reached past the intruder"
+    expect 'bad_crc=0 ' "a clean link"
+    ;;
   no_prestream)
     wrapper flight "exec '$loom_flight' \"\$@\" --test_px4_prestream_s 0"
     run_sitl px4 "$open" --flight-binary "$work/flight" --timeout-s 6
