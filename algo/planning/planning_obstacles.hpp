@@ -80,19 +80,20 @@ struct PlanningObstacleConfig {
   float track_accel_psd_m2_per_s3 = 1.0f;
   float min_track_radius_m = 0.15f;  // a state's sphere is never smaller (a small drone's arm)
   // Which states are moving obstacles for the planner (docs/planning.md,
-  // section 10). A state's velocity is measured once its spread is below
-  // this fraction of the class prior's (the speed prior per axis,
-  // ObstacleClassPrior::speed_std_mps; 0.5: the boxes have taken three
-  // quarters of the prior's variance away; the prior is the report's
-  // prior_speed_std_mps); before, its velocity and, for
-  // a state just born, its range are the priors' and its risk is the
-  // prior's, not the scene's. And it is moving when its speed over ground
-  // exceeds moving_speed_sigmas times that spread (2: 95 %): a state
-  // consistent with standing still is a still object, which the frontal
-  // detector's remembered obstacles stand for (the two methods' division
-  // of labour: seed 000 sees what the vehicle closes on, seed 001 what
-  // moves). 0 for either: every measured state is an obstacle.
-  float measured_velocity_fraction = 0.5f;
+  // section 10): one whose speed over ground exceeds moving_speed_sigmas
+  // times its velocity's spread (the RMS of its covariance's axes; 2: 95 %).
+  // A state consistent with standing still is a still object, which the
+  // frontal detector's remembered obstacles stand for (the two methods'
+  // division of labour: seed 000 sees what the vehicle closes on, seed 001
+  // what moves); a state just born has the prior's zero velocity and its
+  // spread, so it is one of them until its boxes say otherwise. Optionally
+  // (measured_velocity_fraction > 0) the spread must also be below that
+  // fraction of the class's speed prior (the report's prior_speed_std_mps):
+  // off, because a head-on intruder's velocity along the line of sight
+  // stays uncertain while it closes (that rule hid 1 in 28 encounters'
+  // intruders until too late, docs/planning.md section 10). 0 for the
+  // sigmas: every measured state is an obstacle.
+  float measured_velocity_fraction = 0.0f;
   float moving_speed_sigmas = 2.0f;
 };
 

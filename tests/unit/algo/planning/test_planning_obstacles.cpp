@@ -56,14 +56,25 @@ TEST_CASE("planning obstacles: the tracks' states become spheres with their cova
   CHECK(loom::states_to_obstacles(states, config, out, 1) == 1);
 }
 
-TEST_CASE("planning obstacles: a state is a moving obstacle once its velocity is measured and not still") {
-  const loom::PlanningObstacleConfig config;  // 0.5 of the prior, 2 sigmas
+TEST_CASE("planning obstacles: a state is a moving obstacle once its speed stands out of its spread") {
+  const loom::PlanningObstacleConfig config;  // 2 sigmas, the prior rule off
   loom::ObstacleStateReport r = state(20.0, 0.5);
-  CHECK(loom::is_moving_obstacle(r, config));  // 3.04 m/s against 0.87 m/s of spread, prior 2 m/s
-  // The prior's velocity (a state just born): not measured.
+  CHECK(loom::is_moving_obstacle(r, config));  // 3.04 m/s against 0.87 m/s of spread
+  // A state just born: the prior's zero velocity and 2 m/s of spread.
   loom::ObstacleStateReport born = r;
+  born.velocity_ned_mps = Eigen::Vector3d::Zero();
   born.velocity_covariance_ned_m2ps2 = Eigen::Vector3d(4.0, 4.0, 4.0).asDiagonal();
   CHECK_FALSE(loom::is_moving_obstacle(born, config));
+  // A head-on intruder whose velocity is still uncertain (1.3 m/s of spread, over
+  // half the 2 m/s prior) but clearly moving (4.5 m/s): an obstacle; with the
+  // prior rule on (0.5 of the prior) it would not be.
+  loom::ObstacleStateReport head_on = r;
+  head_on.velocity_ned_mps = Eigen::Vector3d(-4.5, 0.0, 0.0);
+  head_on.velocity_covariance_ned_m2ps2 = Eigen::Vector3d(1.69, 1.69, 1.69).asDiagonal();
+  CHECK(loom::is_moving_obstacle(head_on, config));
+  loom::PlanningObstacleConfig prior_rule = config;
+  prior_rule.measured_velocity_fraction = 0.5f;
+  CHECK_FALSE(loom::is_moving_obstacle(head_on, prior_rule));
   // Measured, but consistent with standing still (a pillar's track): left to the frontal detector.
   loom::ObstacleStateReport still = r;
   still.velocity_ned_mps = Eigen::Vector3d(0.8, 0.5, 0.0);  // 0.94 m/s < 2 x 0.87
