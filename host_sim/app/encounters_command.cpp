@@ -176,8 +176,13 @@ EncounterRecord fly_encounter(const EncounterSpec& spec, std::uint32_t seed, int
                               const std::string& textures_dir, bool keep_samples, bool keep_events) {
   EncounterRecord rec;
   rec.encounter = make_encounter(spec, seed, index);
+  // The policies fly one world from one start: until their setpoints first
+  // differ they fly the same poses and see the same frames, rendered once
+  // (docs/closed-loop.md, "Encounters").
+  FrameCache frames;
   for (int p = 0; p < kEncounterPolicyCount; ++p) {
     FlightOptions o = encounter_flight_options(rec.encounter, kEncounterPolicies[p], truth_tracks, textures_dir);
+    o.frame_cache = &frames;
     if (spec.interim_track_adapter) o.app.planning.obstacles.track_source = TrackObstacleSource::kInterimAdapter;
     o.keep_samples = keep_samples;
     // The plotted encounter's full-decision app shows its memory map (the planner's region).

@@ -325,7 +325,8 @@ bool FlightLoop::run_tick(int tick) {
   vehicle->now_us = std::int64_t(tick) * timing.period_us;
   const CameraPose pose = camera_pose(model.state());
   const double w0 = wall_s();
-  render_view(renderer, world, model.state(), t, mix_seed(seed, std::uint64_t(tick)), frames.buffer());
+  render_or_reuse(options.frame_cache, renderer, world, model.state(), tick, t, mix_seed(seed, std::uint64_t(tick)),
+                  frames.buffer());
   const double w1 = wall_s();
   sink.events = 0;
   faults->before_tick(t, std::int64_t(tick) * timing.period_us, &app, autopilot, &log);

@@ -23,6 +23,7 @@
 #include "firmware/scheduler.hpp"
 #include "host_sim/flight/fault_injection.hpp"
 #include "host_sim/flight/flight_world.hpp"
+#include "host_sim/flight/frame_cache.hpp"
 #include "host_sim/flight/quadrotor_model.hpp"
 #include "host_sim/flight/scenario.hpp"
 #include "hal/sim/telemetry_csv.hpp"
@@ -61,6 +62,11 @@ struct FlightOptions {
   // campaign: no overrun of a loaded host is mistaken for an injected one);
   // the budget report then shows 0 us.
   bool real_task_timer = true;
+  // Frames shared with the other flights of the same world (the policies
+  // of an encounter; frame_cache.hpp): reused where this flight flies a
+  // pose one of them flew, kept for them otherwise. nullptr: every frame
+  // is rendered.
+  FrameCache* frame_cache = nullptr;
 };
 
 // The planner's model of the simulated vehicle (quadrotor_model.hpp: 12 deg
