@@ -1,6 +1,7 @@
 // Seed 000, Algorithm 2 and Eq. (1). See descriptor_matcher.hpp.
 #include "algo/expansion/descriptor_matcher.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -10,6 +11,10 @@
 namespace loom {
 
 namespace {
+
+// Current keypoints gated at a time (a stack array; any count is matched,
+// chunk after chunk, in index order).
+constexpr int kCandidateChunk = 256;
 
 // One float of a descriptor stored as bytes: descriptor rows need not be
 // float-aligned (32-bit ARM traps or is slow on unaligned float loads, and
@@ -42,23 +47,19 @@ float l2_squared(const std::uint8_t* a, const std::uint8_t* b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
-// Squared L2 of two 8-bit descriptors of kSiftLikeValues values. Plain
-// loops over a fixed length, so the compiler vectorises them; the second
-// half is skipped (partial distance elimination) when the first already
-// exceeds `limit`: the caller only needs to know it is beyond it.
-std::int32_t l2_half_u8(const std::uint8_t* a, const std::uint8_t* b) {
+// Squared L2 of two 8-bit descriptors of kSiftLikeValues values: one
+// plain loop over a fixed length, so the compiler vectorises it. Always the
+// whole sum (at most 128 x 255^2, exact in an int32 and in a float): an
+// early exit past the pair's limit gives the same matches (a distance
+// beyond it changes nothing) but its branch mispredicts on data, and costs
+// more than the half it skips.
+std::int32_t l2_u8(const std::uint8_t* a, const std::uint8_t* b) {
   std::int32_t sum = 0;
-  for (int i = 0; i < kSiftLikeValues / 2; ++i) {
+  for (int i = 0; i < kSiftLikeValues; ++i) {
     const std::int32_t d = std::int32_t(a[i]) - std::int32_t(b[i]);
     sum += d * d;
   }
   return sum;
-}
-
-float l2_squared_u8(const std::uint8_t* a, const std::uint8_t* b, float limit) {
-  const std::int32_t first = l2_half_u8(a, b);
-  if (float(first) > limit) return float(first);
-  return float(first + l2_half_u8(a + kSiftLikeValues / 2, b + kSiftLikeValues / 2));
 }
 
 float hamming(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
@@ -78,7 +79,7 @@ float hamming(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
 
 float descriptor_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes, bool binary) {
   if (binary) return hamming(a, b, bytes);
-  if (bytes == kSiftLikeValues) return l2_squared_u8(a, b, std::numeric_limits<float>::infinity());
+  if (bytes == kSiftLikeValues) return float(l2_u8(a, b));
   static_assert(cap::kMaxDescriptorBytes <= 128 * 4, "every float descriptor is compared whole");
   const int n = bytes / 4 > 128 ? 128 : bytes / 4;
   return l2_squared(a, b, n);
@@ -108,30 +109,33 @@ int match_features(const FeatureFrame& ref, const FeatureFrame& cur, const Match
     const std::uint8_t* dr = ref.descriptor(i);
     float d1 = inf, d2 = inf;
     int best = -1;
-    for (int j = 0; j < cur.count; ++j) {
-      if (gated) {
+    for (int chunk = 0; chunk < cur.count; chunk += kCandidateChunk) {
+      // The chunk's candidates inside the gate, in index order (the order
+      // decides ties): a branch-free pass, so the compared pairs are not
+      // interleaved with mispredicted gate tests.
+      std::int16_t candidates[kCandidateChunk];
+      const int end = std::min(cur.count, chunk + kCandidateChunk);
+      int count = 0;
+      for (int j = chunk; j < end; ++j) {
         const Keypoint& kc = cur.keypoint(j);
         const float dx = kc.x_px - kr.x_px, dy = kc.y_px - kr.y_px;
-        if (dx * dx + dy * dy > gate_sq) continue;
+        candidates[count] = static_cast<std::int16_t>(j);
+        count += (!gated || !(dx * dx + dy * dy > gate_sq)) ? 1 : 0;
       }
-      float d;
-      if (u8) {
-        // Beyond both the row's second best and the column's best, a pair cannot matter.
-        const float limit = d2 > scratch.best_distance[std::size_t(j)] ? d2 : scratch.best_distance[std::size_t(j)];
-        d = l2_squared_u8(dr, cur.descriptor(j), limit);
-      } else {
-        d = descriptor_distance(dr, cur.descriptor(j), ref.descriptor_bytes, ref.binary);
-      }
-      if (d < d1) {
-        d2 = d1;
-        d1 = d;
-        best = j;
-      } else if (d < d2) {
-        d2 = d;
-      }
-      if (d < scratch.best_distance[std::size_t(j)]) {
-        scratch.best_distance[std::size_t(j)] = d;
-        scratch.best_ref[std::size_t(j)] = static_cast<std::int16_t>(i);
+      for (int c = 0; c < count; ++c) {
+        const int j = candidates[c];
+        const float d = u8 ? float(l2_u8(dr, cur.descriptor(j)))
+                           : descriptor_distance(dr, cur.descriptor(j), ref.descriptor_bytes, ref.binary);
+        // The row's two best and the column's best, as selects: which
+        // candidate is nearer is data, and branches on it mispredict.
+        const bool nearest = d < d1;
+        d2 = nearest ? d1 : (d < d2 ? d : d2);
+        d1 = nearest ? d : d1;
+        best = nearest ? j : best;
+        const float column = scratch.best_distance[std::size_t(j)];
+        const bool column_nearest = d < column;
+        scratch.best_distance[std::size_t(j)] = column_nearest ? d : column;
+        scratch.best_ref[std::size_t(j)] = column_nearest ? static_cast<std::int16_t>(i) : scratch.best_ref[std::size_t(j)];
       }
     }
     if (best < 0) continue;

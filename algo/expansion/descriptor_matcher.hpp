@@ -12,9 +12,11 @@
 // Written here rather than cv::BFMatcher so that it allocates nothing and
 // computes each distance once for both directions. Non-binary descriptors
 // are SIFT-like, 128 values, stored as floats (512 bytes, OpenCV's SIFT)
-// or as 8-bit values (128 bytes, the grid descriptor or SIFT with CV_8U);
-// 8-bit distances stop as soon as they exceed both the second best of the
-// row and the best of the column, which cannot change any result.
+// or as 8-bit values (128 bytes, the grid descriptor or SIFT with CV_8U).
+// The inner loop is written for the CPU's branch predictor and vector
+// unit, not for fewer operations: each row's gated candidates are listed
+// first, then compared in index order (ties go to the lower index, as in a
+// plain double loop) with the bests kept by selects.
 #pragma once
 #include <cstdint>
 

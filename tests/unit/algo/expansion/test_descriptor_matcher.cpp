@@ -109,3 +109,89 @@ TEST_CASE("Hamming distance counts differing bits of binary descriptors") {
   const std::uint8_t y[5] = {0x00, 0x00, 0x0F, 0x03, 0x00};
   CHECK(descriptor_distance(x, y, 5, true) == 8 + 1 + 1);
 }
+
+namespace {
+// The plain double loop of Algorithm 2 with the departures, every pair
+// compared whole in index order: what match_features must give, match for
+// match (its candidate lists and selects are only a faster way there).
+std::vector<FeatureMatch> plain_matches(const FeatureFrame& ref, const FeatureFrame& cur, const MatchConfig& c) {
+  std::vector<float> column(std::size_t(cur.count), 1e30f);
+  std::vector<int> column_ref(std::size_t(cur.count), -1);
+  std::vector<FeatureMatch> rows;
+  for (int i = 0; i < ref.count; ++i) {
+    float d1 = 1e30f, d2 = 1e30f;
+    int best = -1;
+    for (int j = 0; j < cur.count; ++j) {
+      const float dx = cur.keypoint(j).x_px - ref.keypoint(i).x_px, dy = cur.keypoint(j).y_px - ref.keypoint(i).y_px;
+      if (c.max_displacement_px > 0 && dx * dx + dy * dy > c.max_displacement_px * c.max_displacement_px) continue;
+      const float d = descriptor_distance(ref.descriptor(i), cur.descriptor(j), ref.descriptor_bytes, false);
+      if (d < d1) {
+        d2 = d1;
+        d1 = d;
+        best = j;
+      } else if (d < d2) {
+        d2 = d;
+      }
+      if (d < column[std::size_t(j)]) {
+        column[std::size_t(j)] = d;
+        column_ref[std::size_t(j)] = i;
+      }
+    }
+    if (best >= 0 && (d2 >= 1e30f || d1 <= c.ratio * c.ratio * d2))
+      rows.push_back(FeatureMatch{std::int16_t(i), std::int16_t(best), d1});
+  }
+  std::vector<FeatureMatch> kept;
+  for (const FeatureMatch& m : rows)
+    if (!c.mutual_check || column_ref[std::size_t(m.cur_index)] == m.ref_index) kept.push_back(m);
+  return kept;
+}
+
+// n keypoints with 8-bit descriptors (the grid descriptor's layout) drawn
+// from few values, so that equal distances (ties) are common.
+struct ByteFrame {
+  std::vector<Keypoint> kp;
+  std::vector<std::uint8_t> desc;
+  FeatureFrame f;
+  ByteFrame(int n, std::uint32_t seed) {
+    std::uint32_t s = seed;
+    const auto next = [&s] { return s = s * 1664525u + 1013904223u; };
+    for (int i = 0; i < n; ++i) {
+      kp.push_back(Keypoint{float(next() % 200), float(next() % 150), 4, 1});
+      for (int k = 0; k < kSiftLikeValues; ++k) desc.push_back(std::uint8_t(next() >> 29));  // 0..7
+    }
+    f.keypoint_storage = Span<Keypoint>(kp.data(), kp.size());
+    f.descriptor_storage = Span<std::uint8_t>(desc.data(), desc.size());
+    f.count = n;
+    f.descriptor_bytes = kSiftLikeValues;
+  }
+};
+}  // namespace
+
+TEST_CASE("8-bit descriptors: the same matches as the plain double loop, ties to the lower index, over 256 keypoints") {
+  ByteFrame ref(300, 1), cur(600, 2);  // more current keypoints than one candidate list holds
+  // Exact copies make ties: cur 450 repeats cur 10, cur 599 repeats cur 300.
+  std::memcpy(cur.desc.data() + 450 * kSiftLikeValues, cur.desc.data() + 10 * kSiftLikeValues, kSiftLikeValues);
+  std::memcpy(cur.desc.data() + 599 * kSiftLikeValues, cur.desc.data() + 300 * kSiftLikeValues, kSiftLikeValues);
+  std::vector<float> best_d(600);
+  std::vector<std::int16_t> best_r(600);
+  std::vector<FeatureMatch> out(600);
+  for (const float gate : {0.0f, 60.0f})
+    for (const bool mutual : {false, true}) {
+      MatchConfig c;
+      c.ratio = 0.95f;
+      c.mutual_check = mutual;
+      c.max_displacement_px = gate;
+      const int n = match_features(ref.f, cur.f, c,
+                                   MatchScratch{Span<float>(best_d.data(), best_d.size()),
+                                                Span<std::int16_t>(best_r.data(), best_r.size())},
+                                   Span<FeatureMatch>(out.data(), out.size()));
+      const std::vector<FeatureMatch> expected = plain_matches(ref.f, cur.f, c);
+      REQUIRE(n == int(expected.size()));
+      CHECK(n > 0);
+      for (int m = 0; m < n; ++m) {
+        CHECK(out[std::size_t(m)].ref_index == expected[std::size_t(m)].ref_index);
+        CHECK(out[std::size_t(m)].cur_index == expected[std::size_t(m)].cur_index);
+        CHECK(out[std::size_t(m)].distance == expected[std::size_t(m)].distance);
+      }
+    }
+}
