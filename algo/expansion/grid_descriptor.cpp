@@ -124,7 +124,7 @@ bool build_box_pyramid(const GreyImageView& image, Span<float> storage, BoxPyram
 }
 
 void grid_descriptor(const BoxPyramid& pyramid, const GridKeypoint& kp, std::uint8_t* out) {
-  const GridTables t = make_tables();
+  static const GridTables t = make_tables();  // the same for every keypoint (16 exp a call otherwise)
   // Sample grid: u along the keypoint's orientation, v across it.
   const float window = std::max(4.0f, kWindowPerSize * kp.size_px);
   const float step = window / kGrid;

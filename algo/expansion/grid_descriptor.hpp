@@ -10,7 +10,8 @@
 // Why: OpenCV's descriptor samples every pixel of every window in its
 // Gaussian pyramid, half of the SIFT time on a 188 x 142 ROI (~20 us a
 // keypoint here); a grid read from a box-filtered pyramid (the level whose
-// pixel matches the grid step, bilinear: 1 k reads a keypoint) takes ~6 us.
+// pixel matches the grid step, bilinear: 1 k reads a keypoint) takes ~4 us
+// (its orientation pass vectorised, algo/expansion/CMakeLists.txt).
 // The descriptor only has to tell apart nearby keypoints (matching is
 // gated to a radius, ratio-tested and mutual), not to find them in a
 // database.
