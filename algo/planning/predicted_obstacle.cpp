@@ -21,26 +21,32 @@ NedPoint predicted_position(const PredictedObstacle& o, float t_s) {
                   o.position.z_m + o.velocity.vz_mps * t_s};
 }
 
-float predicted_position_std_m(const PredictedObstacle& o, float t_s) {
+namespace {
+
+// A standard deviation now grown as the constant-velocity prediction grows
+// it (the header's sigma(t)): the velocity's spread and the acceleration's.
+float grown_std_m(float std_now_m, const PredictedObstacle& o, float t_s) {
   const float t = std::max(t_s, 0.0f);
   const float sv = o.velocity_std_mps * t;
-  return std::sqrt(o.position_std_m * o.position_std_m + sv * sv + o.accel_psd_m2_per_s3 * t * t * t / 3.0f);
+  return std::sqrt(std_now_m * std_now_m + sv * sv + o.accel_psd_m2_per_s3 * t * t * t / 3.0f);
 }
 
-namespace {
-NedPoint scaled_along(const NedPoint& r, const NedPoint& u, float scale);
+// r with its component along the unit u multiplied by `scale`.
+NedPoint scaled_along(const NedPoint& r, const NedPoint& u, float scale) {
+  const float a = (r.x_m * u.x_m + r.y_m * u.y_m + r.z_m * u.z_m) * (scale - 1.0f);
+  return NedPoint{r.x_m + a * u.x_m, r.y_m + a * u.y_m, r.z_m + a * u.z_m};
+}
+
 }  // namespace
+
+float predicted_position_std_m(const PredictedObstacle& o, float t_s) { return grown_std_m(o.position_std_m, o, t_s); }
 
 bool has_range_axis(const PredictedObstacle& o) {
   const NedPoint& u = o.line_of_sight_ned;
   return o.range_std_m > 0.0f && u.x_m * u.x_m + u.y_m * u.y_m + u.z_m * u.z_m > 0.25f;
 }
 
-float predicted_range_std_m(const PredictedObstacle& o, float t_s) {
-  const float t = std::max(t_s, 0.0f);
-  const float sv = o.velocity_std_mps * t;
-  return std::sqrt(o.range_std_m * o.range_std_m + sv * sv + o.accel_psd_m2_per_s3 * t * t * t / 3.0f);
-}
+float predicted_range_std_m(const PredictedObstacle& o, float t_s) { return grown_std_m(o.range_std_m, o, t_s); }
 
 NedPoint zone_space(const NedPoint& r, const PredictedObstacle& o, float t_s, float base_m, float sigma_multiplier,
                     float* radius_m) {
@@ -93,12 +99,6 @@ bool inside_airspace(const NedPoint& p, const Airspace& a, float inset_m) {
 
 namespace {
 
-// r with its component along the unit u multiplied by `scale`.
-NedPoint scaled_along(const NedPoint& r, const NedPoint& u, float scale) {
-  const float a = (r.x_m * u.x_m + r.y_m * u.y_m + r.z_m * u.z_m) * (scale - 1.0f);
-  return NedPoint{r.x_m + a * u.x_m, r.y_m + a * u.y_m, r.z_m + a * u.z_m};
-}
-
 Violation airspace_violation(const NedPoint& p, const Airspace& a, float inset_m) {
   const float altitude_m = -p.z_m;
   if (altitude_m < a.min_altitude_m + inset_m || altitude_m > a.max_altitude_m - inset_m) return Violation::kAltitude;
@@ -145,10 +145,10 @@ ConstraintCheck check_trajectory(Span<const TrajectorySample> samples, Span<cons
       const NedPoint r1 = zone_space(
           NedPoint{b.position.x_m - cb.x_m, b.position.y_m - cb.y_m, b.position.z_m - cb.z_m}, o, b.t_s, base_m,
           safety.sigma_multiplier, &R);
-      float R_a = 0.0f;
+      float same_R = 0.0f;  // the map at b.t_s again: the same radius
       const NedPoint r0 = zone_space(
           NedPoint{a.position.x_m - ca.x_m, a.position.y_m - ca.y_m, a.position.z_m - ca.z_m}, o, b.t_s, base_m,
-          safety.sigma_multiplier, &R_a);
+          safety.sigma_multiplier, &same_R);
       const float s = first_entry(r0, r1, R);
       if (s < 0.0f) continue;
       const float t = a.t_s + s * dt_s;
