@@ -89,6 +89,7 @@ bool ObstacleStateEstimator::step(double t_s, const VehicleState& vehicle, Span<
   for (std::size_t i = 0; i < states_.size(); ++i) {
     State& s = states_[i];
     s.measured = false;
+    s.box_nis = -1.0;
     const Eigen::Matrix3d now_from_then = ned_from_camera.transpose() * s.ned_from_camera;
     if (!s.filter.rotate_axes(now_from_then) || !s.filter.predict(t_s - s.last_t_s, own_velocity_camera_mps)) {
       s.alive = false;
@@ -196,6 +197,7 @@ void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass obj
     return;
   }
   s.measured = true;
+  s.box_nis = d2;
   ++s.bearing_updates;
   apply_expansion_cue(track, t_s, &s);
 }
@@ -263,6 +265,7 @@ void ObstacleStateEstimator::report(const VehicleState& vehicle, double t_s, Obs
     r.expansion_updates = s.expansion_updates;
     r.age_s = t_s - s.birth_t_s;
     r.measured = s.measured;
+    r.box_nis = s.box_nis;
     out->push_back(r);
   }
 }

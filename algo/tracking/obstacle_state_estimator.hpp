@@ -190,6 +190,11 @@ struct ObstacleStateReport {
   int expansion_updates = 0;       // cue-b updates since its birth
   double age_s = 0.0;              // since its birth
   bool measured = false;           // updated with a box this step
+  // The box update's normalised innovation squared y^T S^-1 y this step (3 dof:
+  // bearing u, v and angular size s; chi-square with 3 dof for a consistent
+  // filter), -1 when no box update was applied this step (coasting, gated,
+  // border-cut, or the state's first box).
+  double box_nis = -1.0;
 };
 
 using ObstacleStateReports = FixedVector<ObstacleStateReport, static_cast<std::size_t>(cap::kMaxObstacleStates_tracks)>;
@@ -238,6 +243,7 @@ class ObstacleStateEstimator {
     double birth_t_s = 0.0, last_t_s = 0.0, last_seen_t_s = 0.0, last_cue_t_s = 0.0;
     int bearing_updates = 0, expansion_updates = 0;
     int gated_in_a_row = 0;
+    double box_nis = -1.0;  // this step's box update (ObstacleStateReport::box_nis)
     bool measured = false;
     bool alive = true;
   };

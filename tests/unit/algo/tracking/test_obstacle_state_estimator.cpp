@@ -195,6 +195,13 @@ TEST_CASE("obstacle state: an obstacle on a known line, seen from a weaving, yaw
         CHECK(std::fabs(verr) < 3.0 * std::sqrt(run->last.velocity_covariance_ned_m2ps2(a, a)));
       }
     }
+    // Every box update's normalised innovation is reported (the first box
+    // starts the state: none), each inside the gate.
+    CHECK(r.all.front().box_nis == -1.0);
+    for (std::size_t i = 1; i < r.all.size(); ++i) {
+      CHECK(r.all[i].box_nis >= 0.0);
+      CHECK(r.all[i].box_nis <= camera_config().bearing_gate_chi2);
+    }
     // Absolute = the vehicle's position as the estimator was given it (floats) + relative.
     const loom::VehicleState given = weaving_vehicle(165.0 / 30.0);
     const Eigen::Vector3d given_position(given.position.x_m, given.position.y_m, given.position.z_m);
@@ -446,6 +453,7 @@ TEST_CASE("obstacle state: a box cut by the image border is not used; boxes the 
   REQUIRE(est.step(0.3, v, one(t), {}, &out));
   REQUIRE(out.size() == 1);
   CHECK_FALSE(out[0].measured);
+  CHECK(out[0].box_nis == -1.0);  // no box update: no innovation
   CHECK(out[0].bearing_updates == 1);
   CHECK(est.counters().border_boxes == 2);
   // A box jumping across the image and growing fourfold: outside the gate,
