@@ -1,166 +1,45 @@
 // See state_eval_command.hpp.
 #include "host_sim/app/state_eval_command.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "algo/tracking/multi_target_tracker.hpp"
 #include "algo/tracking/obstacle_state_estimator.hpp"
 #include "host_sim/render/intruder_scene.hpp"
 #include "host_sim/replay/output_files.hpp"
+#include "host_sim/scoring/quantile.hpp"
+#include "host_sim/scoring/state_score.hpp"
+#include "host_sim/telemetry/frame_telemetry.hpp"
+#include "host_sim/telemetry/trajectory_state.hpp"
 
 namespace loom::host {
 namespace {
 
 // The track box must overlap its truth box this much to be scored against it.
 constexpr double kMatchMinIou = 0.3;
-// A state this old has had its first second of evidence ("settled" table).
-constexpr double kSettledAge_s = 1.0;
-// A seed's bin with fewer samples takes no part in the worst-seed row.
-constexpr std::size_t kMinBinSamplesForWorst = 20;
-
-struct Bin {
-  const char* name;
-  double lo_m, hi_m;
-};
-constexpr Bin kBins[] = {{"<5 m", 0.0, 5.0}, {"5-10 m", 5.0, 10.0}, {"10-20 m", 10.0, 20.0}, {">20 m", 20.0, 1e30}};
-constexpr int kBinCount = static_cast<int>(sizeof kBins / sizeof kBins[0]);
-
-struct Sample {
-  int seed = 0, sequence = 0, frame = 0;
-  std::uint32_t track_id = 0;
-  int object_id = 0;
-  const char* motion = "";
-  double true_range_m = 0, range_m = 0, range_std_m = 0;
-  double velocity_error_mps = 0, true_speed_mps = 0, own_speed_mps = 0;
-  double age_s = 0;
-  bool measured = false, clipped = false;
-};
 
 Eigen::Vector3d ned(const WorldVec& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
-
-// The camera's true state as the autopilot reports it (floats): the camera
-// looks along the body's x axis, so its attitude is the body's.
-VehicleState vehicle_of(const CameraTrajectory& path, double t_s) {
-  const CameraPose pose = path.pose_at(t_s);
-  const WorldVec u = path.velocity_at(t_s);
-  VehicleState v;
-  v.position = NedPoint{float(pose.position_ned_m.x), float(pose.position_ned_m.y), float(pose.position_ned_m.z)};
-  v.velocity = NedVelocity{float(u.x), float(u.y), float(u.z)};
-  v.attitude = Attitude{float(pose.roll_rad), float(pose.pitch_rad), float(pose.yaw_rad)};
-  v.valid = true;
-  return v;
-}
 
 BoundingBox to_box(const PixelBox& b) {
   return BoundingBox{static_cast<float>(b.x_px), static_cast<float>(b.y_px), static_cast<float>(b.x_px + b.w_px),
                      static_cast<float>(b.y_px + b.h_px)};
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, rank > 0 ? rank - 1 : 0)];
-}
-
-struct BinStats {
-  std::size_t n = 0;
-  double range_med_m = NAN, range_p90_m = NAN, rel_med = NAN, rel_p90 = NAN, vel_med_mps = NAN, vel_p90_mps = NAN;
-  double within_2sigma = NAN;
-};
-
-BinStats stats_of(const std::vector<const Sample*>& samples) {
-  BinStats s;
-  s.n = samples.size();
-  if (samples.empty()) return s;
-  std::vector<double> range, rel, vel;
-  std::size_t inside = 0;
-  for (const Sample* x : samples) {
-    const double e = std::fabs(x->range_m - x->true_range_m);
-    range.push_back(e);
-    rel.push_back(e / x->true_range_m);
-    vel.push_back(x->velocity_error_mps);
-    if (e <= 2.0 * x->range_std_m) ++inside;
-  }
-  s.range_med_m = quantile(range, 0.5);
-  s.range_p90_m = quantile(range, 0.9);
-  s.rel_med = quantile(rel, 0.5);
-  s.rel_p90 = quantile(rel, 0.9);
-  s.vel_med_mps = quantile(vel, 0.5);
-  s.vel_p90_mps = quantile(vel, 0.9);
-  s.within_2sigma = static_cast<double>(inside) / static_cast<double>(samples.size());
-  return s;
-}
-
 void append(std::string* text, const char* format, ...) __attribute__((format(printf, 2, 3)));
 void append(std::string* text, const char* format, ...) {
-  char line[512];
+  char line[768];
   va_list args;
   va_start(args, format);
   std::vsnprintf(line, sizeof line, format, args);
   va_end(args);
   *text += line;
-}
-
-void append_row(std::string* text, const char* who, const char* bin, const BinStats& s) {
-  if (s.n == 0) {
-    append(text, "%-8s %-8s %6zu      -      -      -      -      -      -      -\n", who, bin, s.n);
-    return;
-  }
-  append(text, "%-8s %-8s %6zu %6.2f %6.2f %5.0f%% %5.0f%% %6.2f %6.2f %5.0f%%\n", who, bin, s.n, s.range_med_m,
-         s.range_p90_m, 100.0 * s.rel_med, 100.0 * s.rel_p90, s.vel_med_mps, s.vel_p90_mps, 100.0 * s.within_2sigma);
-}
-
-// One table: per seed and bin, all seeds pooled, and the worst seed (each
-// figure the largest over the seeds with enough samples in that bin).
-std::string table(const std::vector<Sample>& samples, const std::vector<int>& seeds, double min_age_s) {
-  std::string text;
-  append(&text, "%-8s %-8s %6s %6s %6s %6s %6s %6s %6s %6s\n", "seed", "range", "n", "med_m", "p90_m", "med%",
-         "p90%", "vel_med", "vel_p90", "in2sig");
-  std::vector<BinStats> worst(kBinCount);
-  std::vector<bool> any(kBinCount, false);
-  auto select = [&](int seed, int bin) {
-    std::vector<const Sample*> out;
-    for (const Sample& s : samples) {
-      if ((seed >= 0 && s.seed != seed) || s.age_s < min_age_s) continue;
-      if (s.true_range_m >= kBins[bin].lo_m && s.true_range_m < kBins[bin].hi_m) out.push_back(&s);
-    }
-    return out;
-  };
-  for (int seed : seeds) {
-    char who[16];
-    std::snprintf(who, sizeof who, "%d", seed);
-    for (int b = 0; b < kBinCount; ++b) {
-      const BinStats s = stats_of(select(seed, b));
-      append_row(&text, who, kBins[b].name, s);
-      if (s.n < kMinBinSamplesForWorst) continue;
-      BinStats& w = worst[static_cast<std::size_t>(b)];
-      if (!any[static_cast<std::size_t>(b)]) {
-        w = s;
-        any[static_cast<std::size_t>(b)] = true;
-        continue;
-      }
-      w.n = std::min(w.n, s.n);
-      w.range_med_m = std::max(w.range_med_m, s.range_med_m);
-      w.range_p90_m = std::max(w.range_p90_m, s.range_p90_m);
-      w.rel_med = std::max(w.rel_med, s.rel_med);
-      w.rel_p90 = std::max(w.rel_p90, s.rel_p90);
-      w.vel_med_mps = std::max(w.vel_med_mps, s.vel_med_mps);
-      w.vel_p90_mps = std::max(w.vel_p90_mps, s.vel_p90_mps);
-      w.within_2sigma = std::min(w.within_2sigma, s.within_2sigma);
-    }
-  }
-  for (int b = 0; b < kBinCount; ++b) append_row(&text, "all", kBins[b].name, stats_of(select(-1, b)));
-  for (int b = 0; b < kBinCount; ++b)
-    append_row(&text, "worst", kBins[b].name, any[static_cast<std::size_t>(b)] ? worst[static_cast<std::size_t>(b)] : BinStats{});
-  return text;
 }
 
 bool parse_class(const std::string& name, loom::ObstacleClass* out) {
@@ -171,6 +50,25 @@ bool parse_class(const std::string& name, loom::ObstacleClass* out) {
     }
   }
   return false;
+}
+
+// e^T P^-1 e; NaN when P is not positive definite.
+double normalised_squared(const Eigen::Vector3d& e, const Eigen::Matrix3d& P) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(P);
+  if (llt.info() != Eigen::Success) return NAN;
+  return e.dot(llt.solve(e));
+}
+
+// The truth of the box measurement (bearing_from_box's z = [u, v, s]) for an
+// object centre at q (camera axes: x right, y down, z forward) of size S.
+Eigen::Vector3d true_measurement(const Eigen::Vector3d& q, double size_m) {
+  return Eigen::Vector3d(q.x() / q.z(), q.y() / q.z(), size_m / q.z());
+}
+
+Eigen::Vector3d in_camera(const CameraPose& pose, const Eigen::Vector3d& relative_ned_m) {
+  const CameraAxes a = camera_axes(pose);
+  return Eigen::Vector3d(relative_ned_m.dot(ned(a.right)), relative_ned_m.dot(ned(a.down)),
+                         relative_ned_m.dot(ned(a.forward)));
 }
 
 }  // namespace
@@ -188,6 +86,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
       text_option("--class", "drone, person or generic"),
       text_option("--data", "the data folder"),
       flag_option("--no-expansion-cue", "no expansion cue"),
+      flag_option("--exact-telemetry", "the vehicle's true state (no sensor errors, no latency)"),
       real_option("--speed-std-mps", 0.001, 100, "m/s", "speed prior sigma"),
       real_option("--accel-psd", 0.001, 1000, "m^2/s^3", "acceleration noise density"),
       real_option("--size-m", 0.01, 100, "m", "size prior"),
@@ -206,6 +105,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   spec.height_px = args.get_int("--height", spec.width_px * 3 / 4);
   spec.frames = args.get_int("--frames", spec.frames);
   spec.max_forward_speed_mps = args.get_double("--camera-speed-mps", spec.max_forward_speed_mps);
+  const SensorErrorModel sensor_errors = args.has("--exact-telemetry") ? exact_telemetry() : SensorErrorModel{};
   ObstacleStateEstimatorConfig config;
   const std::string class_name = args.get("--class", "drone");
   std::string error;
@@ -227,14 +127,15 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   prior.width_m = prior.height_m = size_m;
   if (!claim_output_folder(out, &error)) return command_error("state-eval", error, 1);
 
-  std::vector<Sample> samples;
+  std::vector<StateSample> samples;
   std::vector<int> seed_list;
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(spec.width_px) * static_cast<std::size_t>(spec.height_px));
   const MutableGreyImage image{pixels.data(), spec.width_px, spec.height_px, spec.width_px};
-  std::uint32_t refused_births = 0, refused_steps = 0, expansion_updates = 0, expansion_gated = 0;
-  std::uint32_t border_boxes = 0, gated_boxes = 0, restarts = 0;
-  int states_unmatched = 0, objects = 0;
+  ObstacleStateCounters totals;
+  int states_unmatched = 0, objects = 0, frames_without_state = 0;
+  double focal_px = 0.0;
   std::vector<double> object_sizes;  // sqrt(width height), the truth of the size prior's quantity
+  std::vector<int> object_seeds;     // each one's seed
   for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
     seed_list.push_back(seed);
     spec.seed = static_cast<std::uint32_t>(seed);
@@ -249,12 +150,23 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
       for (int k = 0; k < sequence.object_count; ++k) {
         const WorldVec& size = sequence.clip.world.objects[sequence.objects[k].object].size_m;
         object_sizes.push_back(std::sqrt(size.y * size.z));
+        object_seeds.push_back(seed);
       }
+      // The vehicle's state as the firmware would find it at each capture
+      // time: through the sensor-error model, its latency and its dropouts
+      // (docs/sensor-errors.md), each sequence its own draw of the errors.
+      std::vector<double> capture_s;
+      for (int f = 0; f < scene.frame_count(); ++f) capture_s.push_back(sequence.clip.time_s(f));
+      const std::vector<FrameTelemetry> telemetry =
+          frame_telemetry(sequence.clip.camera, capture_s, sensor_errors,
+                          mix_seed(mix_seed(spec.seed, static_cast<std::uint64_t>(index)), kTelemetrySeedRole));
       config.camera = scene.camera();
+      focal_px = scene.camera().fx_px;
       MultiTargetTracker tracker;
       ObstacleStateEstimator estimator(config);
       TrackReports tracks;
       ObstacleStateReports states;
+      std::vector<std::vector<double>> previous_depth(kMaxIntruders + 1);  // per truth id: the frame before's Z
       for (int f = 0; f < scene.frame_count(); ++f) {
         IntruderFrameTruth truth;
         if (!scene.render(f, image, &truth)) {
@@ -265,9 +177,15 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
         for (int k = 0; k < truth.count; ++k) boxes[k] = to_box(truth.boxes[k].box);
         if (!tracker.step(truth.t_s, Span<const BoundingBox>(boxes, static_cast<std::size_t>(truth.count)), &tracks))
           continue;
-        const VehicleState vehicle = vehicle_of(sequence.clip.camera, truth.t_s);
+        if (!fw::usable(telemetry[static_cast<std::size_t>(f)].status)) {
+          ++frames_without_state;  // the firmware would have no state for this frame either
+          continue;
+        }
+        const VehicleState& vehicle = telemetry[static_cast<std::size_t>(f)].state;
         if (!estimator.step(truth.t_s, vehicle, Span<const TrackReport>(tracks.data(), tracks.size()), {}, &states))
           continue;
+        const CameraPose pose = sequence.clip.camera.pose_at(truth.t_s);
+        const Eigen::Vector3d eye = ned(pose.position_ned_m);
         for (const ObstacleStateReport& state : states) {
           const TrackReport* track = nullptr;
           for (const TrackReport& t : tracks)
@@ -290,10 +208,9 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
           const IntruderObject& intruder = sequence.objects[tb.id - 1];
           const SceneObject& object = sequence.clip.world.objects[intruder.object];
           const WorldBox bounds = object_bounds(object, truth.t_s);
-          const Eigen::Vector3d rel =
-              ned((bounds.min + bounds.max) * 0.5) -
-              Eigen::Vector3d(vehicle.position.x_m, vehicle.position.y_m, vehicle.position.z_m);
-          Sample s;
+          const Eigen::Vector3d rel = ned((bounds.min + bounds.max) * 0.5) - eye;
+          const Eigen::Vector3d v_true = ned(object.velocity_mps);
+          StateSample s;
           s.seed = seed;
           s.sequence = index;
           s.frame = truth.frame;
@@ -303,59 +220,138 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
           s.true_range_m = rel.norm();
           s.range_m = state.range_m;
           s.range_std_m = state.range_std_m;
-          s.velocity_error_mps = (state.velocity_ned_mps - ned(object.velocity_mps)).norm();
-          s.true_speed_mps = ned(object.velocity_mps).norm();
-          s.own_speed_mps = speed_mps(vehicle.velocity);
+          s.velocity_error_mps = (state.velocity_ned_mps - v_true).norm();
+          s.true_speed_mps = v_true.norm();
+          s.own_speed_mps = ned(sequence.clip.camera.velocity_at(truth.t_s)).norm();
           s.age_s = state.age_s;
           s.measured = state.measured;
-          s.clipped = tb.box.w_px < tb.unclipped.w_px - 0.5 || tb.box.h_px < tb.unclipped.h_px - 0.5;
+          s.clipped = tb.box.w_px < tb.unclipped.w_px - 0.5 || tb.box.h_px < tb.unclipped.h_px - 0.5 || tb.occluded;
+          s.nees_position = normalised_squared(state.relative_position_ned_m - rel, state.position_covariance_ned_m2);
+          s.nees_velocity = normalised_squared(state.velocity_ned_mps - v_true, state.velocity_covariance_ned_m2ps2);
+          s.box_nis = state.box_nis;
+          s.true_size_m = std::sqrt(object.size_m.y * object.size_m.z);
+          s.size_m = state.size_m;
+          {
+            const Eigen::Vector3d e = state.relative_position_ned_m - rel;
+            const Eigen::Vector3d los = rel.normalized();
+            const Eigen::Matrix3d& P = state.position_covariance_ned_m2;
+            s.error_along_m = e.dot(los);
+            s.std_along_m = std::sqrt(std::fmax(0.0, los.dot(P * los)));
+            const Eigen::Vector3d across = e - s.error_along_m * los;
+            s.error_across_m = across.norm();
+            const Eigen::Vector3d dir = s.error_across_m > 0.0 ? Eigen::Vector3d(across / s.error_across_m)
+                                                               : Eigen::Vector3d(los.unitOrthogonal());
+            s.std_across_m = std::sqrt(std::fmax(0.0, dir.dot(P * dir)));
+          }
+          // The box noise: the boxes against the truth's projection (the
+          // centre of the object's bounds, its size sqrt(width height)).
+          const Eigen::Vector3d q = in_camera(pose, rel);
+          const double true_size_m = std::sqrt(object.size_m.y * object.size_m.z);
+          std::vector<double>& depth = previous_depth[static_cast<std::size_t>(tb.id)];
+          const bool depth_before = !depth.empty() && depth[0] == truth.frame - 1;
+          if (track->updated && !s.clipped && q.z() > 0.0) {
+            const Eigen::Vector3d h = true_measurement(q, true_size_m);
+            const PinholeIntrinsics& cam = scene.camera();
+            // What the estimator takes (the tracker's box), and the bearing
+            // through the vehicle's reported attitude.
+            const Eigen::Matrix3d camera_from_ned =
+                (ned_from_body(vehicle.attitude) * body_from_forward_camera(config.camera_tilt_down_rad)).transpose();
+            const Eigen::Vector3d zt = bearing_from_box(track->cx_px, track->cy_px, track->w_px, track->h_px, cam.fx_px,
+                                                        cam.fy_px, cam.cx_px, cam.cy_px);
+            const Eigen::Vector3d zd = zt;
+            s.du = zt.x() - h.x();
+            s.dv = zt.y() - h.y();
+            const Eigen::Vector3d q_seen = camera_from_ned * rel;
+            s.seen_du = zt.x() - q_seen.x() / q_seen.z();
+            s.seen_dv = zt.y() - q_seen.y() / q_seen.z();
+            s.dlns = std::log(zt.z() / h.z());
+            s.det_du = zd.x() - h.x();
+            s.det_dv = zd.y() - h.y();
+            s.det_dlns = std::log(zd.z() / h.z());
+            if (depth_before) {
+              const double true_rate = std::log(depth[1] / q.z()) * spec.fps;  // -Z'/Z over the frame
+              s.rate_error_per_s = track->expansion_rate_per_s - true_rate;
+            }
+          }
+          depth = {double(truth.frame), q.z()};
           samples.push_back(s);
         }
       }
-      refused_births += estimator.counters().refused_births;
-      refused_steps += estimator.counters().refused_steps;
-      expansion_updates += estimator.counters().expansion_updates;
-      expansion_gated += estimator.counters().expansion_gated;
-      border_boxes += estimator.counters().border_boxes;
-      gated_boxes += estimator.counters().gated_boxes;
-      restarts += estimator.counters().restarts;
+      const ObstacleStateCounters& c = estimator.counters();
+      totals.refused_births += c.refused_births;
+      totals.refused_steps += c.refused_steps;
+      totals.expansion_updates += c.expansion_updates;
+      totals.expansion_gated += c.expansion_gated;
+      totals.border_boxes += c.border_boxes;
+      totals.gated_boxes += c.gated_boxes;
+      totals.restarts += c.restarts;
     }
   }
 
   std::string csv =
       "seed,sequence,frame,track_id,object_id,motion,true_range_m,range_m,range_std_m,velocity_error_mps,"
-      "true_speed_mps,own_speed_mps,age_s,measured,clipped\n";
+      "true_speed_mps,own_speed_mps,age_s,measured,clipped,nees_position,nees_velocity,box_nis,range_observable,"
+      "range_rel_std,du,dv,dlns,seen_du,seen_dv,det_du,det_dv,det_dlns,rate_error_per_s,true_size_m,size_m,error_along_m,std_along_m,"
+      "error_across_m,std_across_m\n";
   std::vector<double> object_speeds, own_speeds;
-  for (const Sample& s : samples) {
-    append(&csv, "%d,%d,%d,%u,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d\n", s.seed, s.sequence, s.frame,
-           s.track_id, s.object_id, s.motion, s.true_range_m, s.range_m, s.range_std_m, s.velocity_error_mps,
-           s.true_speed_mps, s.own_speed_mps, s.age_s, s.measured ? 1 : 0, s.clipped ? 1 : 0);
+  for (const StateSample& s : samples) {
+    append(&csv,
+           "%d,%d,%d,%u,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%.4f,%.4f,%.4f,%d,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,"
+           "%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+           s.seed, s.sequence, s.frame, s.track_id, s.object_id, s.motion, s.true_range_m, s.range_m, s.range_std_m,
+           s.velocity_error_mps, s.true_speed_mps, s.own_speed_mps, s.age_s, s.measured ? 1 : 0, s.clipped ? 1 : 0,
+           s.nees_position, s.nees_velocity, s.box_nis, s.range_observable ? 1 : 0, s.range_rel_std, s.du, s.dv, s.dlns, s.seen_du, s.seen_dv,
+           s.det_du, s.det_dv, s.det_dlns, s.rate_error_per_s, s.true_size_m, s.size_m, s.error_along_m, s.std_along_m,
+           s.error_across_m, s.std_across_m);
     object_speeds.push_back(s.true_speed_mps);
     own_speeds.push_back(s.own_speed_mps);
   }
   std::string text;
   append(&text,
-         "# loom_sim state-eval: %d seeds (from %d) x %d sequences x %d frames (%dx%d, %.0f Hz, camera forward speed <= %.1f "
-         "m/s), %d objects; truth boxes\n"
+         "# loom_sim state-eval: %d seeds (from %d) x %d sequences x %d frames (%dx%d, %.0f Hz, f = %.1f px, camera "
+         "forward speed <= %.1f m/s), %d objects; truth boxes\n"
          "# -> tracker -> obstacle state estimator (class %s: size %.2f m +-%.0f %%, speed std %.2f m/s, accel PSD "
-         "%.3g m^2/s^3; expansion cue %s); the camera's true velocity and attitude\n",
-         seeds, first_seed, sequences, spec.frames, spec.width_px, spec.height_px, spec.fps, spec.max_forward_speed_mps, objects,
-         class_name.c_str(), prior.size_m(), 100.0 * prior.size_rel_std, prior.speed_std_mps,
-         prior.accel_psd_m2_per_s3, config.expansion_cue_enabled ? "on" : "off");
+         "%.3g m^2/s^3; expansion cue %s); vehicle state %s\n",
+         seeds, first_seed, sequences, spec.frames, spec.width_px, spec.height_px, spec.fps, focal_px,
+         spec.max_forward_speed_mps, objects, class_name.c_str(), prior.size_m(), 100.0 * prior.size_rel_std,
+         prior.speed_std_mps, prior.accel_psd_m2_per_s3, config.expansion_cue_enabled ? "on" : "off",
+         sensor_errors.enabled ? "through the sensor-error model (docs/sensor-errors.md)"
+                               : "exact (--exact-telemetry: the truth, no latency)");
   append(&text,
-         "# samples %zu (state-frames matched to a truth object), unmatched %d; speed over ground: objects median "
-         "%.2f m/s, camera median %.2f m/s; object size sqrt(w h) median %.2f m (%.2f - %.2f)\n"
+         "# samples %zu (state-frames matched to a truth object), unmatched %d, frames without a vehicle state %d; "
+         "speed over ground: objects median %.2f m/s, camera median %.2f m/s; object size sqrt(w h) median %.2f m "
+         "(%.2f - %.2f)\n"
          "# estimator: boxes cut by the border %u, gated %u, restarts %u; expansion cue updates %u, gated %u; refused "
          "births %u, refused steps %u\n",
-         samples.size(), states_unmatched, quantile(object_speeds, 0.5), quantile(own_speeds, 0.5), quantile(object_sizes, 0.5),
-         quantile(object_sizes, 0.0), quantile(object_sizes, 1.0), border_boxes, gated_boxes, restarts, expansion_updates,
-         expansion_gated, refused_births, refused_steps);
+         samples.size(), states_unmatched, frames_without_state, quantile_of(object_speeds, 0.5),
+         quantile_of(own_speeds, 0.5), quantile_of(object_sizes, 0.5), quantile_of(object_sizes, 0.0),
+         quantile_of(object_sizes, 1.0), totals.border_boxes, totals.gated_boxes, totals.restarts,
+         totals.expansion_updates, totals.expansion_gated, totals.refused_births, totals.refused_steps);
   append(&text,
          "# range error |range - true| (m, and %% of the true range), velocity error |v - v_true| (m/s), binned by the "
          "true range; in2sig: share with |range error| <= 2 range_std_m\n");
-  text += "\n## every state-frame\n" + table(samples, seed_list, 0.0);
+  text += "\n## every state-frame\n" + range_table(samples, seed_list, 0.0, false);
   append(&text, "\n## states at least %.1f s old\n", kSettledAge_s);
-  text += table(samples, seed_list, kSettledAge_s);
+  text += range_table(samples, seed_list, kSettledAge_s, false);
+  append(&text,
+         "\n## consistency: states at least %.1f s old; NEES of the relative position and of the velocity (NED, 3 dof "
+         "each) against the truth, NIS of the box update (3 dof); one value per track (its mean over its frames: the "
+         "frames of a track are correlated, the tracks are not), K tracks; band: two-sided 95 %% of chi2(3 K) / K; "
+         "last frame: each track's last settled NEES_pos; pos<q95, nis<q95: share of samples under chi2_3(0.95) = "
+         "7.81 (95 %% when consistent)\n",
+         kSettledAge_s);
+  text += consistency_table(samples, seed_list);
+  append(&text,
+         "\n## box noise: the measurement the estimator took (the tracker's box) against the truth's projection h(x_true) = [X/Z, Y/Z, S/Z] (S = sqrt(width height)), "
+         "in the true camera axes and in the reported ones; boxes cut by the border or hidden in part left out; "
+         "track_std: the std of the tracks' means; white: the std of the frame-to-frame change / sqrt 2; wander/rs: "
+         "the std of the change over 0.5 s / sqrt(0.5 s); 1 px = %.5f rad\n",
+         focal_px > 0.0 ? 1.0 / focal_px : NAN);
+  text += box_noise_table(samples, seed_list);
+  text +=
+      "\n## the size prior's quantity: the objects' sqrt(width height) (m), its median and the std of its ln, per "
+      "seed and from every seed but one (the leave-one-seed-out folds of the class's size prior)\n";
+  text += size_table(object_sizes, object_seeds, seed_list);
   std::fputs(text.c_str(), stdout);
   if (!write_text_file(out + "/state_eval.txt", text, &error) || !write_text_file(out + "/state_errors.csv", csv, &error))
     return command_error("state-eval", error, 1);
