@@ -201,6 +201,7 @@ void MultiTargetTracker::apply(double t_s, const Detections& dets, const int* tr
     const int c = track_to_det[i];
     if (c >= 0 && t.filter.update(dets[static_cast<std::size_t>(c)])) {
       det_taken[c] = true;
+      t.detection = dets[static_cast<std::size_t>(c)];
       t.updated = true;
       t.last_hit_t_s = t_s;
       ++t.hits;
@@ -255,6 +256,7 @@ void MultiTargetTracker::give_birth(double t_s, const Detections& dets, const bo
     Track t;
     t.filter = BoxKalman(config_.filter);
     if (!t.filter.initialise(dets[c])) continue;  // collect() admitted only valid boxes
+    t.detection = dets[c];
     t.id = next_id_;
     t.birth_t_s = t.last_hit_t_s = t_s;
     t.hits = 1;
@@ -296,6 +298,12 @@ void MultiTargetTracker::report(double t_s, TrackReports* out) const {
     r.age_s = static_cast<float>(t_s - t.birth_t_s);
     r.since_hit_s = static_cast<float>(t_s - t.last_hit_t_s);
     r.updated = t.updated;
+    if (t.updated) {
+      r.detected_cx_px = static_cast<float>(t.detection(0));
+      r.detected_cy_px = static_cast<float>(t.detection(1));
+      r.detected_w_px = static_cast<float>(t.detection(2));
+      r.detected_h_px = static_cast<float>(t.detection(3));
+    }
     out->push_back(r);  // cannot overflow: both hold cap::kMaxTracks
   }
 }

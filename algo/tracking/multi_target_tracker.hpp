@@ -85,6 +85,11 @@ struct MultiTargetTrackerConfig {
 struct TrackReport {
   std::uint32_t id = 0;  // unique, increasing with birth order, never reused
   float cx_px = 0, cy_px = 0, w_px = 0, h_px = 0;  // updated box, or predicted when coasting
+  // The detection box associated with the track this frame (px; when
+  // `updated`): the measurement itself, before the box filter. A consumer
+  // that filters again (the obstacle state estimator) takes this one, whose
+  // errors are the detector's, not the box filter's correlated ones.
+  float detected_cx_px = 0, detected_cy_px = 0, detected_w_px = 0, detected_h_px = 0;
   float vx_pxps = 0, vy_pxps = 0;                  // image velocity of the centre
   float expansion_rate_per_s = 0;                  // d ln sqrt(w h) / dt
   float time_to_contact_s = -1;                    // 1 / expansion rate when > 0, else -1
@@ -136,6 +141,7 @@ class MultiTargetTracker {
  private:
   struct Track {
     BoxKalman filter;
+    BoxMeasurement detection = BoxMeasurement::Zero();  // this frame's, when updated
     std::uint32_t id = 0;
     double birth_t_s = 0, last_hit_t_s = 0;
     int hits = 0, misses = 0, age_frames = 0;

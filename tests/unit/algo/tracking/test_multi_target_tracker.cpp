@@ -336,3 +336,28 @@ TEST_CASE("tracker: non-finite detections and non-increasing timestamps are refu
   CHECK(tracker.counters().frames == 1);
   CHECK(out.empty());
 }
+
+TEST_CASE("tracker: a report carries the frame's detection box beside its filtered box") {
+  // A box moving 3 px a frame: the filtered box lags or leads it, the
+  // detection box is the detection itself; a coasting track has none.
+  MultiTargetTracker tracker;
+  TrackReports out;
+  for (int k = 0; k < 6; ++k) {
+    const double cx = 100.0 + 3.0 * k + (k % 2 == 0 ? 0.8 : -0.8);  // jitter the filter smooths
+    const BoundingBox b = box_at(cx, 80.0, 20.0, 10.0);
+    REQUIRE(tracker.step(k * kDt, Span<const BoundingBox>(&b, 1), &out));
+    if (out.size() == 0) continue;
+    const TrackReport& t = out[0];
+    CHECK(t.updated);
+    CHECK(t.detected_cx_px == doctest::Approx(cx).epsilon(1e-5));
+    CHECK(t.detected_cy_px == doctest::Approx(80.0));
+    CHECK(t.detected_w_px == doctest::Approx(20.0));
+    CHECK(t.detected_h_px == doctest::Approx(10.0));
+    CHECK(std::fabs(t.cx_px - t.detected_cx_px) > 1e-3);  // the filter's box is its own
+  }
+  REQUIRE(out.size() == 1);
+  REQUIRE(tracker.step(6 * kDt, Span<const BoundingBox>(), &out));
+  REQUIRE(out.size() == 1);
+  CHECK_FALSE(out[0].updated);
+  CHECK(out[0].detected_w_px == 0.0f);
+}
