@@ -38,25 +38,27 @@ Eigen::Matrix<double, 7, 7> BearingEkf::transition(double dt_s) {
   return F;
 }
 
-Eigen::Matrix<double, 7, 7> BearingEkf::process_noise(double dt_s, const BearingEkfConfig& config) {
-  // Continuous white acceleration on V per axis: [q dt^3/3, q dt^2/2; q dt^2/2, q dt]
-  // on (p_i, V_i); a random walk q_S dt on S.
-  Eigen::Matrix<double, 7, 7> Q = Eigen::Matrix<double, 7, 7>::Zero();
-  const double q = config.obstacle_accel_psd_m2_per_s3;
+Eigen::Matrix<double, 7, 7> BearingEkf::process_noise(double dt_s, const BearingEkfConfig& config, double size_m,
+                                                       const Eigen::Matrix3d& extra_psd) {
+  // Continuous white acceleration of PSD matrix A on V: [A dt^3/3, A dt^2/2;
+  // A dt^2/2, A dt] on (p, V); a random walk of ln S, (r S)^2 dt on S.
+  const Eigen::Matrix3d A = config.obstacle_accel_psd_m2_per_s3 * Eigen::Matrix3d::Identity() + extra_psd;
   const double dt2 = dt_s * dt_s;
-  for (int i = 0; i < 3; ++i) {
-    Q(i, i) = q * dt2 * dt_s / 3.0;
-    Q(i, i + 3) = q * dt2 / 2.0;
-    Q(i + 3, i) = q * dt2 / 2.0;
-    Q(i + 3, i + 3) = q * dt_s;
-  }
-  Q(6, 6) = config.size_random_walk_m2_per_s * dt_s;
+  Eigen::Matrix<double, 7, 7> Q = Eigen::Matrix<double, 7, 7>::Zero();
+  Q.block<3, 3>(0, 0) = A * (dt2 * dt_s / 3.0);
+  Q.block<3, 3>(0, 3) = A * (dt2 / 2.0);
+  Q.block<3, 3>(3, 0) = A * (dt2 / 2.0);
+  Q.block<3, 3>(3, 3) = A * dt_s;
+  const double rw = config.size_log_random_walk_per_sqrt_s * size_m;
+  Q(6, 6) = rw * rw * dt_s;
   return Q;
 }
 
-Eigen::Matrix3d BearingEkf::measurement_noise(const BearingEkfConfig& config) {
+Eigen::Matrix3d BearingEkf::measurement_noise(const BearingEkfConfig& config, const BearingState& x) {
+  const double s = x(2) > 0.0 ? x(6) / x(2) : 0.0;
   const double b2 = config.bearing_noise * config.bearing_noise;
-  const double s2 = config.angular_size_noise * config.angular_size_noise;
+  const double rel = config.angular_size_rel_noise * s;
+  const double s2 = config.angular_size_noise * config.angular_size_noise + rel * rel;
   return Eigen::Vector3d(b2, b2, s2).asDiagonal();
 }
 
@@ -80,10 +82,11 @@ bool BearingEkf::initialise(const BearingMeasurement& z) {
   J(2, 2) = -S / (s * s);
   J(2, 3) = 1.0 / s;
   J(3, 3) = 1.0;
-  const double b2 = config_.bearing_noise * config_.bearing_noise;
-  const double s2 = config_.angular_size_noise * config_.angular_size_noise;
+  BearingState at;
+  at << u * Z, v * Z, Z, 0.0, 0.0, 0.0, S;
+  const Eigen::Matrix3d R = measurement_noise(config_, at);
   const double S2 = config_.prior_size_std_m * config_.prior_size_std_m;
-  const Eigen::Matrix4d input_cov = Eigen::Vector4d(b2, b2, s2, S2).asDiagonal();
+  const Eigen::Matrix4d input_cov = Eigen::Vector4d(R(0, 0), R(1, 1), R(2, 2), S2).asDiagonal();
   const Eigen::Matrix4d pos_size_cov = J * input_cov * J.transpose();  // over (X, Y, Z, S)
   P_.setZero();
   constexpr int kIndex[4] = {0, 1, 2, 6};
@@ -101,12 +104,16 @@ bool BearingEkf::initialise(const BearingMeasurement& z) {
   return true;
 }
 
-bool BearingEkf::predict(double dt_s, const Eigen::Vector3d& own_velocity_mps) {
-  if (!initialised_ || !std::isfinite(dt_s) || dt_s < 0.0 || !own_velocity_mps.allFinite()) return false;
+bool BearingEkf::predict(double dt_s, const Eigen::Vector3d& own_velocity_mps,
+                         const Eigen::Matrix3d& own_velocity_error_psd) {
+  if (!initialised_ || !std::isfinite(dt_s) || dt_s < 0.0 || !own_velocity_mps.allFinite() ||
+      !own_velocity_error_psd.allFinite())
+    return false;
   const Eigen::Matrix<double, 7, 7> F = transition(dt_s);
   BearingState x_new = F * x_;
   x_new.head<3>() -= dt_s * own_velocity_mps;  // control input: the camera moves by w dt
-  if (!kalman_commit_prediction<7>(&x_, &P_, x_new, F, process_noise(dt_s, config_))) return false;
+  if (!kalman_commit_prediction<7>(&x_, &P_, x_new, F, process_noise(dt_s, config_, x_(6), own_velocity_error_psd)))
+    return false;
   own_velocity_mps_ = own_velocity_mps;
   return true;
 }
@@ -115,7 +122,7 @@ bool BearingEkf::innovation(const BearingMeasurement& z, BearingMeasurement* y, 
   if (!initialised_ || !valid_measurement(z) || !(x_(2) >= config_.min_depth_m)) return false;
   const BearingMeasurementJacobian H = measurement_jacobian(x_);
   *y = z - measure(x_);
-  *S = H * P_ * H.transpose() + measurement_noise(config_);
+  *S = H * P_ * H.transpose() + measurement_noise(config_, x_);
   return true;
 }
 
@@ -129,7 +136,7 @@ double BearingEkf::mahalanobis_squared(const BearingMeasurement& z) const {
 bool BearingEkf::update(const BearingMeasurement& z) {
   if (!initialised_ || !valid_measurement(z) || !(x_(2) >= config_.min_depth_m)) return false;
   const BearingMeasurement y = z - measure(x_);
-  if (!kalman_update_joseph<7, 3>(&x_, &P_, y, measurement_jacobian(x_), measurement_noise(config_))) return false;
+  if (!kalman_update_joseph<7, 3>(&x_, &P_, y, measurement_jacobian(x_), measurement_noise(config_, x_))) return false;
   if (x_(2) < config_.min_depth_m) x_(2) = config_.min_depth_m;
   if (x_(6) < config_.min_size_m) x_(6) = config_.min_size_m;
   return true;
@@ -164,15 +171,22 @@ bool ttc_model(const BearingState& x, const Eigen::Vector3d& w, double min_closi
 
 }  // namespace
 
-double BearingEkf::time_to_contact_mahalanobis_squared(double ttc_s, double ttc_std_s, double min_closing_mps) const {
+bool BearingEkf::time_to_contact_innovation(double ttc_s, double ttc_std_s, double min_closing_mps, double* y,
+                                            double* s) const {
   if (!initialised_ || !std::isfinite(ttc_s) || !(ttc_s > 0.0) || !std::isfinite(ttc_std_s) || !(ttc_std_s > 0.0))
-    return -1.0;
+    return false;
   double tau = 0.0;
   Eigen::Matrix<double, 1, 7> H;
-  if (!ttc_model(x_, own_velocity_mps_, min_closing_mps, &tau, &H)) return -1.0;
-  const double s = (H * P_ * H.transpose())(0, 0) + ttc_std_s * ttc_std_s;
-  if (!(s > 0.0)) return -1.0;
-  return (ttc_s - tau) * (ttc_s - tau) / s;
+  if (!ttc_model(x_, own_velocity_mps_, min_closing_mps, &tau, &H)) return false;
+  *s = (H * P_ * H.transpose())(0, 0) + ttc_std_s * ttc_std_s;
+  *y = ttc_s - tau;
+  return *s > 0.0;
+}
+
+double BearingEkf::time_to_contact_mahalanobis_squared(double ttc_s, double ttc_std_s, double min_closing_mps) const {
+  double y = 0.0, s = 0.0;
+  if (!time_to_contact_innovation(ttc_s, ttc_std_s, min_closing_mps, &y, &s)) return -1.0;
+  return y * y / s;
 }
 
 bool BearingEkf::update_time_to_contact(double ttc_s, double ttc_std_s, double min_closing_mps) {

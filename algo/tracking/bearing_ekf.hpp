@@ -62,13 +62,17 @@ struct BearingEkfConfig {
   // change in t seconds; 0.5 lets a drone change its speed by 0.7 m/s in a
   // second, a gentle manoeuvre, and keeps the velocity prior meaningful.
   double obstacle_accel_psd_m2_per_s3 = 0.5;
-  // The apparent physical size drifts as the obstacle turns (aspect):
-  // random walk, 1 cm per sqrt(second).
-  double size_random_walk_m2_per_s = 1e-4;
+  // The apparent size drifts as the obstacle turns (aspect): a random walk
+  // of ln S, per sqrt(second): 0.02, 1 cm per sqrt(s) on a 0.5 m drone.
+  double size_log_random_walk_per_sqrt_s = 0.02;
   // Measurement standard deviations in normalised units (radians near the
-  // axis): 0.003 is 2 px at f = 640 px, the tracker's box noise.
+  // axis): 0.003 is 2 px at f = 640 px, the tracker's box noise. The
+  // angular size's is the sum of an absolute part (rad: the box edges' own
+  // noise) and a part proportional to the size (a fraction: the box's
+  // extent changing with the object's aspect), in quadrature.
   double bearing_noise = 0.003;
   double angular_size_noise = 0.006;
+  double angular_size_rel_noise = 0.0;
   // Prior physical size (m): a small multirotor, 0.5 m across, and a
   // standard deviation wide enough to cover 0.25 - 1 m at two sigma.
   double prior_size_m = 0.5;
@@ -90,14 +94,23 @@ class BearingEkf {
   // map from diag(bearing^2, bearing^2, size^2, S0_std^2), plus the speed
   // prior. False for a non-finite z or s <= 0.
   bool initialise(const BearingMeasurement& z);
-  // p += dt (V - w), P = F P F^T + Q(dt). False (unchanged) for a
-  // non-finite input or dt < 0. w is remembered for relative_velocity_mps.
-  bool predict(double dt_s, const Eigen::Vector3d& own_velocity_mps);
+  // p += dt (V - w), P = F P F^T + Q(dt). w is the vehicle's velocity as
+  // reported (camera axes), remembered for relative_velocity_mps. Its error
+  // dw is taken by V (the filter's V is V + dw: p' = V - w holds for both);
+  // as dw wanders, V must follow it: own_velocity_error_psd (m^2/s^3,
+  // camera axes, a 3 x 3 PSD; zero: an exact w) is added to the obstacle's
+  // acceleration PSD for the step. False (unchanged) for a non-finite input
+  // or dt < 0.
+  bool predict(double dt_s, const Eigen::Vector3d& own_velocity_mps,
+               const Eigen::Matrix3d& own_velocity_error_psd = Eigen::Matrix3d::Zero());
   // EKF update: y = z - h(x), H = dh/dx at x, Joseph form. False (unchanged)
   // for a non-finite z, s <= 0, Z < min_depth_m or a failed factorisation.
   bool update(const BearingMeasurement& z);
   // y^T S^-1 y for gating; negative when it cannot be computed.
   double mahalanobis_squared(const BearingMeasurement& z) const;
+  // The innovation y = z - h(x) and its covariance S = H P H^T + R at the
+  // current state; false when an update would be refused.
+  bool innovation(const BearingMeasurement& z, BearingMeasurement* y, Eigen::Matrix3d* S) const;
   // Re-expresses the state in new camera axes after the camera has turned:
   // p' = R p, V' = R V, w' = R w, P' = G P G^T with G = diag(R, R, 1)
   // (R = new_from_old, a rotation). This is how a rotating camera keeps the
@@ -117,6 +130,9 @@ class BearingEkf {
   // The same pseudo-measurement's squared Mahalanobis distance (1 dof), for
   // gating; negative when it cannot be computed.
   double time_to_contact_mahalanobis_squared(double ttc_s, double ttc_std_s, double min_closing_mps) const;
+  // Its innovation y = tau_meas - tau(x) and variance s = H P H^T + std^2;
+  // false when it cannot be computed (not closing, bad input).
+  bool time_to_contact_innovation(double ttc_s, double ttc_std_s, double min_closing_mps, double* y, double* s) const;
 
   bool initialised() const { return initialised_; }
   const BearingState& state() const { return x_; }
@@ -137,12 +153,16 @@ class BearingEkf {
   //   ds/dZ = -S/Z^2, ds/dS = 1/Z;  every other entry 0 (h ignores V).
   static BearingMeasurementJacobian measurement_jacobian(const BearingState& x);
   static Eigen::Matrix<double, 7, 7> transition(double dt_s);
-  static Eigen::Matrix<double, 7, 7> process_noise(double dt_s, const BearingEkfConfig& config);
-  static Eigen::Matrix3d measurement_noise(const BearingEkfConfig& config);
+  // Continuous white acceleration per axis (q = obstacle_accel_psd_m2_per_s3
+  // I + extra_psd on (p, V)) and the size's random walk (relative, at size S).
+  static Eigen::Matrix<double, 7, 7> process_noise(double dt_s, const BearingEkfConfig& config, double size_m,
+                                                   const Eigen::Matrix3d& extra_psd = Eigen::Matrix3d::Zero());
+  // R at state x: diag(b^2, b^2, a^2 + (r s)^2), b bearing_noise,
+  // a angular_size_noise, r angular_size_rel_noise, s = S / Z the
+  // predicted angular size.
+  static Eigen::Matrix3d measurement_noise(const BearingEkfConfig& config, const BearingState& x);
 
  private:
-  bool innovation(const BearingMeasurement& z, BearingMeasurement* y, Eigen::Matrix3d* S) const;
-
   BearingEkfConfig config_{};
   BearingState x_ = BearingState::Zero();
   BearingCovariance P_ = BearingCovariance::Identity();

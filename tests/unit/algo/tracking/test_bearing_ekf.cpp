@@ -86,7 +86,7 @@ TEST_CASE("bearing EKF: the Joseph-form update equals the textbook gain K = P H^
   const BearingCovariance P = f.covariance();
   const BearingMeasurement z(0.052, 0.019, 0.0262);
   const BearingMeasurementJacobian H = BearingEkf::measurement_jacobian(x);
-  const Eigen::Matrix3d R = BearingEkf::measurement_noise(f.config());
+  const Eigen::Matrix3d R = BearingEkf::measurement_noise(f.config(), x);
   const Eigen::Matrix3d S = H * P * H.transpose() + R;
   const Eigen::Matrix<double, 7, 3> K = P * H.transpose() * S.inverse();
   const BearingState x_expected = x + K * (z - BearingEkf::measure(x));
@@ -111,6 +111,7 @@ TEST_CASE("bearing EKF: on approaches to a static obstacle the TTC converges in 
   c.prior_size_std_m = 0.3;
   c.prior_obstacle_speed_std_mps = 0.2;
   c.obstacle_accel_psd_m2_per_s3 = 0.02;
+  c.size_log_random_walk_per_sqrt_s = 0.0125;  // 1 cm per sqrt(s) on the 0.8 m object: a static one hardly turns
   const double dt = 1.0 / 30.0, size = 0.8;
   const Eigen::Vector3d own(0.0, 0.0, 5.0);
   const int runs = 10;
@@ -260,4 +261,28 @@ TEST_CASE("bearing EKF: a time-to-contact pseudo-measurement pulls Z towards clo
   CHECK_FALSE(f.update_time_to_contact(-1.0, 0.4, 0.5));
   CHECK_FALSE(f.update_time_to_contact(4.0, 0.0, 0.5));
   CHECK(g.state() == y);
+}
+
+TEST_CASE("bearing EKF: the own velocity's error adds acceleration noise; the size noise has a relative part") {
+  BearingEkfConfig c;
+  c.angular_size_noise = 0.001;
+  c.angular_size_rel_noise = 0.05;
+  BearingEkf a(c), b(c);
+  REQUIRE(a.initialise(BearingMeasurement(0.0, 0.0, 0.02)));  // Z = 25 m, S = 0.5 m
+  REQUIRE(b.initialise(BearingMeasurement(0.0, 0.0, 0.02)));
+  const Eigen::Matrix3d psd = Eigen::Vector3d(0.09, 0.25, 0.09).asDiagonal();
+  const double dt = 0.1;
+  REQUIRE(a.predict(dt, Eigen::Vector3d(0.0, 0.0, 2.0)));
+  REQUIRE(b.predict(dt, Eigen::Vector3d(0.0, 0.0, 2.0), psd));
+  CHECK(b.state() == a.state());  // the mean is not moved
+  // [A dt^3/3, A dt^2/2; A dt^2/2, A dt] more on (p, V), per axis.
+  CHECK(b.covariance()(1, 1) - a.covariance()(1, 1) == doctest::Approx(0.25 * dt * dt * dt / 3.0));
+  CHECK(b.covariance()(1, 4) - a.covariance()(1, 4) == doctest::Approx(0.25 * dt * dt / 2.0));
+  CHECK(b.covariance()(3, 3) - a.covariance()(3, 3) == doctest::Approx(0.09 * dt));
+  // R_ss = a^2 + (r s)^2 at the predicted s = S / Z.
+  const BearingState& x = a.state();
+  const double s = x(6) / x(2);
+  const Eigen::Matrix3d R = BearingEkf::measurement_noise(c, x);
+  CHECK(R(2, 2) == doctest::Approx(0.001 * 0.001 + 0.05 * 0.05 * s * s));
+  CHECK(R(0, 0) == doctest::Approx(c.bearing_noise * c.bearing_noise));
 }
