@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "algo/tracking/box_measurement.hpp"
+
 namespace loom {
 
 namespace {
@@ -33,8 +35,22 @@ bool cut_by_border(const TrackReport& t, const PinholeIntrinsics& cam, double ma
   return x0 < margin_px || y0 < margin_px || x1 > cam.width_px - margin_px || y1 > cam.height_px - margin_px;
 }
 
+struct BoxPx {
+  double cx, cy, w, h;
+};
+
 bool known_class(ObstacleClass c) {
   return c == ObstacleClass::kGeneric || c == ObstacleClass::kPerson || c == ObstacleClass::kDrone;
+}
+
+// The box the state takes: the detection itself when the tracker gives it
+// (use_detection_box), else the tracker's box.
+BoxPx box_of(const TrackReport& t, bool use_detection) {
+  if (use_detection && t.updated && t.detected_w_px > 0.0f && t.detected_h_px > 0.0f &&
+      std::isfinite(t.detected_cx_px) && std::isfinite(t.detected_cy_px) && std::isfinite(t.detected_w_px) &&
+      std::isfinite(t.detected_h_px))
+    return BoxPx{t.detected_cx_px, t.detected_cy_px, t.detected_w_px, t.detected_h_px};
+  return BoxPx{t.cx_px, t.cy_px, t.w_px, t.h_px};
 }
 
 }  // namespace
@@ -67,9 +83,21 @@ int ObstacleStateEstimator::find(std::uint32_t id) const {
 
 void ObstacleStateEstimator::reset() {
   states_.clear();
+  own_velocity_ned_mps_.setZero();
   counters_ = ObstacleStateCounters{};
   last_t_s_ = 0.0;
   have_time_ = false;
+}
+
+RangeBankConfig ObstacleStateEstimator::bank_config(ObstacleClass object_class) const {
+  const ObstacleClassPrior& prior = prior_of(object_class);
+  RangeBankConfig c;
+  c.filter = config_.filter;
+  c.filter.prior_obstacle_speed_std_mps = prior.speed_std_mps;
+  c.filter.obstacle_accel_psd_m2_per_s3 = prior.accel_psd_m2_per_s3;
+  c.size_median_m = prior.size_m();
+  c.size_log_std = prior.size_log_std;
+  return c;
 }
 
 bool ObstacleStateEstimator::step(double t_s, const VehicleState& vehicle, Span<const TrackReport> tracks,
@@ -83,7 +111,22 @@ bool ObstacleStateEstimator::step(double t_s, const VehicleState& vehicle, Span<
   const Eigen::Matrix3d ned_from_camera =
       ned_from_body(vehicle.attitude.roll_rad, vehicle.attitude.pitch_rad, vehicle.attitude.yaw_rad) *
       body_from_forward_camera(config_.camera_tilt_down_rad);
-  const Eigen::Vector3d own_velocity_camera_mps = ned_from_camera.transpose() * velocity_of(vehicle);
+  // The own velocity: the reported one through the vehicle's velocity-loop low-pass.
+  const double dt_s = have_time_ ? t_s - last_t_s_ : 0.0;
+  const double tc_s = config_.own_velocity_time_constant_s;
+  own_velocity_ned_mps_ = have_time_ && tc_s > 0.0
+                              ? Eigen::Vector3d(own_velocity_ned_mps_ + dt_s / (tc_s + dt_s) * (velocity_of(vehicle) - own_velocity_ned_mps_))
+                              : velocity_of(vehicle);
+  const Eigen::Vector3d own_velocity_camera_mps = ned_from_camera.transpose() * own_velocity_ned_mps_;
+  // The own velocity's error wanders as a Gauss-Markov process: its
+  // derivative's PSD 2 sigma^2 / tau per axis (NED), in camera axes.
+  const double tau_s = config_.vehicle_velocity_noise_time_constant_s;
+  const double h2 = config_.vehicle_velocity_noise_horizontal_mps * config_.vehicle_velocity_noise_horizontal_mps;
+  const double v2 = config_.vehicle_velocity_noise_vertical_mps * config_.vehicle_velocity_noise_vertical_mps;
+  const Eigen::Matrix3d own_error_psd_ned =
+      tau_s > 0.0 ? Eigen::Matrix3d(Eigen::Vector3d(2.0 * h2 / tau_s, 2.0 * h2 / tau_s, 2.0 * v2 / tau_s).asDiagonal())
+                  : Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d own_error_psd_camera = ned_from_camera.transpose() * own_error_psd_ned * ned_from_camera;
 
   // 1-2: every state into the current camera axes, then to t_s.
   for (std::size_t i = 0; i < states_.size(); ++i) {
@@ -91,7 +134,8 @@ bool ObstacleStateEstimator::step(double t_s, const VehicleState& vehicle, Span<
     s.measured = false;
     s.box_nis = -1.0;
     const Eigen::Matrix3d now_from_then = ned_from_camera.transpose() * s.ned_from_camera;
-    if (!s.filter.rotate_axes(now_from_then) || !s.filter.predict(t_s - s.last_t_s, own_velocity_camera_mps)) {
+    if (!s.filter.rotate_axes(now_from_then) ||
+        !s.filter.predict(t_s - s.last_t_s, own_velocity_camera_mps, own_error_psd_camera)) {
       s.alive = false;
       ++counters_.dropped_failed;
       continue;
@@ -99,7 +143,7 @@ bool ObstacleStateEstimator::step(double t_s, const VehicleState& vehicle, Span<
     s.ned_from_camera = ned_from_camera;
     s.last_t_s = t_s;
   }
-  // 3-4: the tracks' boxes and time to contact.
+  // 3-4: the tracks' boxes (and, at a state's start, its time to contact).
   for (std::size_t k = 0; k < tracks.size(); ++k) {
     const ObstacleClass object_class = classes.size() != 0 ? classes[k] : config_.default_class;
     if (!finite_box(tracks[k]) || !known_class(object_class)) {
@@ -127,20 +171,41 @@ bool ObstacleStateEstimator::step(double t_s, const VehicleState& vehicle, Span<
   return true;
 }
 
+BearingMeasurement ObstacleStateEstimator::measurement_of(const TrackReport& track,
+                                                          const Eigen::Matrix3d& ned_from_camera) const {
+  const PinholeIntrinsics& cam = config_.camera;
+  const BoxPx b = box_of(track, config_.use_detection_box);
+  if (config_.upright_box_size) return bearing_from_upright_box(b.cx, b.cy, b.w, b.h, cam, ned_from_camera.transpose());
+  return bearing_from_box(b.cx, b.cy, b.w, b.h, cam.fx_px, cam.fy_px, cam.cx_px, cam.cy_px);
+}
+
+bool ObstacleStateEstimator::start(State* s, const BearingMeasurement& z, const TrackReport& track,
+                                   const Eigen::Vector3d& own_velocity_camera_mps) {
+  RangeBank bank(bank_config(s->object_class));
+  if (!bank.initialise(z) || !bank.predict(0.0, own_velocity_camera_mps)) return false;
+  s->filter = bank;
+  s->measured = true;
+  ++s->bearing_updates;
+  // The first and only cue: it carries the tracker's tentative frames.
+  apply_expansion_cue(track, s);
+  return true;
+}
+
 void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass object_class, double t_s,
                                      const Eigen::Matrix3d& ned_from_camera,
                                      const Eigen::Vector3d& own_velocity_camera_mps) {
-  const PinholeIntrinsics& cam = config_.camera;
-  const BearingMeasurement z =
-      bearing_from_box(track.cx_px, track.cy_px, track.w_px, track.h_px, cam.fx_px, cam.fy_px, cam.cx_px, cam.cy_px);
   int i = find(track.id);
   if (i >= 0 && !states_[static_cast<std::size_t>(i)].alive) return;  // failed this step; dropped below
-  const bool cut = track.updated && cut_by_border(track, cam, config_.border_margin_px);
+  const BoxPx b = box_of(track, config_.use_detection_box);
+  TrackReport used = track;
+  used.cx_px = b.cx, used.cy_px = b.cy, used.w_px = b.w, used.h_px = b.h;
+  const bool cut = track.updated && cut_by_border(used, config_.camera, config_.border_margin_px);
   if (cut) ++counters_.border_boxes;
   if (i >= 0 && cut) {
     states_[static_cast<std::size_t>(i)].last_seen_t_s = t_s;
     return;  // predicted only
   }
+  const BearingMeasurement z = measurement_of(track, ned_from_camera);
   if (i < 0) {
     if (!track.updated || cut) return;  // a state starts from a measured, whole box
     if (states_.size() == states_.capacity()) {
@@ -148,27 +213,15 @@ void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass obj
       return;
     }
     State s;
-    BearingEkfConfig filter = config_.filter;
-    const ObstacleClassPrior& prior = prior_of(object_class);
-    filter.prior_size_m = prior.size_m();
-    filter.prior_size_std_m = prior.size_rel_std * prior.size_m();
-    filter.prior_obstacle_speed_std_mps = prior.speed_std_mps;
-    filter.obstacle_accel_psd_m2_per_s3 = prior.accel_psd_m2_per_s3;
-    s.filter = BearingEkf(filter);
-    if (!s.filter.initialise(z) || !s.filter.predict(0.0, own_velocity_camera_mps)) {
-      ++counters_.dropped_failed;
-      return;
-    }
     s.id = track.id;
     s.object_class = object_class;
     s.ned_from_camera = ned_from_camera;
     s.birth_t_s = s.last_t_s = s.last_seen_t_s = t_s;
-    // The first cue is due at once: it carries the tracker's tentative frames.
-    s.last_cue_t_s = t_s - config_.expansion_cue_period_s;
-    s.measured = true;
-    s.bearing_updates = 1;
+    if (!start(&s, z, track, own_velocity_camera_mps)) {
+      ++counters_.dropped_failed;
+      return;
+    }
     ++counters_.births;
-    apply_expansion_cue(track, t_s, &s);
     states_.push_back(s);
     return;
   }
@@ -180,14 +233,11 @@ void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass obj
     ++counters_.gated_boxes;
     if (++s.gated_in_a_row < config_.restart_after_gated_boxes) return;
     // The filter cannot explain the boxes any more: restart from this one.
-    BearingEkf restarted(s.filter.config());
-    if (!restarted.initialise(z) || !restarted.predict(0.0, own_velocity_camera_mps)) return;
-    s.filter = restarted;
-    s.ned_from_camera = ned_from_camera;
-    s.gated_in_a_row = 0;
-    s.last_cue_t_s = t_s - config_.expansion_cue_period_s;
-    s.measured = true;
-    ++s.bearing_updates;
+    State restarted = s;
+    restarted.ned_from_camera = ned_from_camera;
+    if (!start(&restarted, z, track, own_velocity_camera_mps)) return;
+    restarted.gated_in_a_row = 0;
+    s = restarted;
     ++counters_.restarts;
     return;
   }
@@ -199,14 +249,12 @@ void ObstacleStateEstimator::measure(const TrackReport& track, ObstacleClass obj
   s.measured = true;
   s.box_nis = d2;
   ++s.bearing_updates;
-  apply_expansion_cue(track, t_s, &s);
 }
 
-void ObstacleStateEstimator::apply_expansion_cue(const TrackReport& track, double t_s, State* s) {
+void ObstacleStateEstimator::apply_expansion_cue(const TrackReport& track, State* s) {
   if (!config_.expansion_cue_enabled || !track.updated) return;
   const double tau_s = track.time_to_contact_s;
   if (!(tau_s > 0.0) || !(tau_s <= config_.expansion_cue_max_ttc_s)) return;
-  if (t_s - s->last_cue_t_s < config_.expansion_cue_period_s) return;
   // The closing speed must be known to a fraction of itself (see the config).
   const double closing_mps = s->filter.relative_velocity_mps()(2) * -1.0;
   const double closing_std_mps = std::sqrt(std::fmax(0.0, s->filter.covariance()(5, 5)));
@@ -216,7 +264,6 @@ void ObstacleStateEstimator::apply_expansion_cue(const TrackReport& track, doubl
   const double d2 =
       s->filter.time_to_contact_mahalanobis_squared(tau_s, tau_std_s, config_.expansion_cue_min_closing_mps);
   if (d2 < 0.0) return;  // not closing: the cue does not apply
-  s->last_cue_t_s = t_s;
   if (d2 > config_.expansion_cue_gate_chi2) {
     ++counters_.expansion_gated;
     return;
@@ -227,7 +274,28 @@ void ObstacleStateEstimator::apply_expansion_cue(const TrackReport& track, doubl
   }
 }
 
+namespace {
+
+// [a]x, the cross-product matrix: [a]x b = a x b.
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d m;
+  m << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  return m;
+}
+
+}  // namespace
+
 void ObstacleStateEstimator::report(const VehicleState& vehicle, double t_s, ObstacleStateReports* out) const {
+  // The angles held over a track (NED axes: tilt about north and east,
+  // heading about down): the attitude's and the box centre's. A small
+  // rotation dtheta moves a vector a by dtheta x a = -[a]x dtheta.
+  const double b2 = config_.box_bearing_bias_std_rad * config_.box_bearing_bias_std_rad;
+  const double tilt2 = config_.attitude_tilt_std_rad * config_.attitude_tilt_std_rad + b2;
+  const double yaw2 = config_.attitude_yaw_std_rad * config_.attitude_yaw_std_rad + b2;
+  const Eigen::Matrix3d held_angles = Eigen::Vector3d(tilt2, tilt2, yaw2).asDiagonal();
+  const double h2 = config_.vehicle_velocity_noise_horizontal_mps * config_.vehicle_velocity_noise_horizontal_mps;
+  const double v2 = config_.vehicle_velocity_noise_vertical_mps * config_.vehicle_velocity_noise_vertical_mps;
+  const Eigen::Matrix3d own_velocity_error = Eigen::Vector3d(h2, h2, v2).asDiagonal();
   // Ids in increasing order (n <= 32: a selection by smallest remaining id).
   std::uint32_t previous = 0;
   bool first = true;
@@ -251,15 +319,23 @@ void ObstacleStateEstimator::report(const VehicleState& vehicle, double t_s, Obs
     r.relative_position_ned_m = R * p_c;
     r.position_ned_m = position_of(vehicle) + r.relative_position_ned_m;
     r.velocity_ned_mps = R * s.filter.state().segment<3>(3);
-    r.position_covariance_ned_m2 = R * P.block<3, 3>(0, 0) * R.transpose();
-    r.velocity_covariance_ned_m2ps2 = R * P.block<3, 3>(3, 3) * R.transpose();
+    const Eigen::Matrix3d across_p = cross_matrix(r.relative_position_ned_m);
+    const Eigen::Vector3d relative_velocity_ned_mps = R * s.filter.relative_velocity_mps();
+    const Eigen::Matrix3d across_v = cross_matrix(relative_velocity_ned_mps);
+    r.position_covariance_ned_m2 =
+        R * P.block<3, 3>(0, 0) * R.transpose() + across_p * held_angles * across_p.transpose();
+    r.velocity_covariance_ned_m2ps2 = R * P.block<3, 3>(3, 3) * R.transpose() +
+                                      across_v * held_angles * across_v.transpose() + own_velocity_error;
     r.range_m = p_c.norm();
     if (r.range_m > 0.0) {
-      const Eigen::Vector3d u = p_c / r.range_m;
-      r.range_std_m = std::sqrt(std::fmax(0.0, u.dot(P.block<3, 3>(0, 0) * u)));
-      const double closing_mps = -u.dot(s.filter.relative_velocity_mps());
+      const Eigen::Vector3d u = r.relative_position_ned_m / r.range_m;
+      r.range_std_m = std::sqrt(std::fmax(0.0, u.dot(r.position_covariance_ned_m2 * u)));
+      const double closing_mps = -u.dot(relative_velocity_ned_mps);
       r.time_to_contact_s = closing_mps > 0.0 ? r.range_m / closing_mps : -1.0;
     }
+    r.range_rel_std = s.filter.log_range_std();
+    const double prior = s.filter.prior_log_range_std();
+    r.range_observable = r.range_rel_std * r.range_rel_std <= config_.range_observable_variance_ratio * prior * prior;
     r.size_m = s.filter.size_m();
     r.bearing_updates = s.bearing_updates;
     r.expansion_updates = s.expansion_updates;

@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "algo/tracking/box_measurement.hpp"
 #include "algo/tracking/multi_target_tracker.hpp"
 #include "algo/tracking/obstacle_state_estimator.hpp"
 #include "host_sim/render/intruder_scene.hpp"
@@ -24,6 +25,22 @@ namespace {
 
 // The track box must overlap its truth box this much to be scored against it.
 constexpr double kMatchMinIou = 0.3;
+
+// The noise of this evaluation's measurement, measured by state-eval itself
+// on seeds 1-5 (its "box noise" table; docs/obstacle-state.md, "The box
+// noise", with the leave-one-seed-out folds, each within 15 % of these):
+// the white part of the bearing through the reported attitude (the
+// attitude's jitter at the frames' times; the truth boxes' own is 3e-5 rad,
+// which is what --exact-telemetry leaves), the white part of ln s (a
+// fraction of s), the slow wander of ln s (the apparent size as the object
+// turns and the box's corners move, per sqrt(s)), and the tracker's
+// expansion rate's error (1/s). The firmware's defaults are for the motion
+// detector's boxes, not measured here.
+constexpr double kBearingNoise_rad = 0.00105;
+constexpr double kBearingNoiseExact_rad = 0.00003;
+constexpr double kAngularSizeRelNoise = 0.0022;
+constexpr double kSizeLogWander_per_sqrt_s = 0.051;
+constexpr double kExpansionRateStd_per_s = 0.25;
 
 Eigen::Vector3d ned(const WorldVec& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
 
@@ -89,9 +106,10 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
       flag_option("--exact-telemetry", "the vehicle's true state (no sensor errors, no latency)"),
       real_option("--speed-std-mps", 0.001, 100, "m/s", "speed prior sigma"),
       real_option("--accel-psd", 0.001, 1000, "m^2/s^3", "acceleration noise density"),
-      real_option("--size-m", 0.01, 100, "m", "size prior"),
+      real_option("--size-m", 0.01, 100, "m", "size prior (median)"),
+      real_option("--size-log-std", 0.01, 3, "", "size prior (std of ln size)"),
       real_option("--camera-speed-mps", 0, 50, "m/s", "largest camera forward speed"),
-      real_option("--size-noise", 0, 10, "", "angular size noise"),
+      real_option("--size-noise", 0, 10, "", "angular size noise (a fraction of the size)"),
       real_option("--bearing-noise", 0, 10, "rad", "bearing noise"),
   };
   const std::string unknown = args.check({kOptions});
@@ -115,7 +133,18 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   else validate(spec, &error);
   if (!error.empty()) return command_error("state-eval", error, 2);
   config.expansion_cue_enabled = !args.has("--no-expansion-cue");
-  config.filter.angular_size_noise = args.get_double("--size-noise", config.filter.angular_size_noise);
+  config.filter.bearing_noise = sensor_errors.enabled ? kBearingNoise_rad : kBearingNoiseExact_rad;
+  config.filter.angular_size_noise = 0.0;
+  config.filter.angular_size_rel_noise = kAngularSizeRelNoise;
+  config.filter.size_log_random_walk_per_sqrt_s = kSizeLogWander_per_sqrt_s;
+  config.expansion_rate_std_per_s = kExpansionRateStd_per_s;
+  if (!sensor_errors.enabled) {
+    // The estimator is told the telemetry is exact.
+    config.vehicle_velocity_noise_horizontal_mps = config.vehicle_velocity_noise_vertical_mps = 0.0;
+    config.attitude_tilt_std_rad = config.attitude_yaw_std_rad = 0.0;
+    config.own_velocity_time_constant_s = 0.0;
+  }
+  config.filter.angular_size_rel_noise = args.get_double("--size-noise", config.filter.angular_size_rel_noise);
   config.filter.bearing_noise = args.get_double("--bearing-noise", config.filter.bearing_noise);
   // The chosen class's priors, for sensitivity runs (docs/obstacle-state.md).
   ObstacleClassPrior& prior = config.default_class == loom::ObstacleClass::kPerson  ? config.person_prior
@@ -125,6 +154,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   prior.accel_psd_m2_per_s3 = args.get_double("--accel-psd", prior.accel_psd_m2_per_s3);
   const double size_m = args.get_double("--size-m", prior.size_m());
   prior.width_m = prior.height_m = size_m;
+  prior.size_log_std = args.get_double("--size-log-std", prior.size_log_std);
   if (!claim_output_folder(out, &error)) return command_error("state-eval", error, 1);
 
   std::vector<StateSample> samples;
@@ -229,6 +259,8 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
           s.nees_position = normalised_squared(state.relative_position_ned_m - rel, state.position_covariance_ned_m2);
           s.nees_velocity = normalised_squared(state.velocity_ned_mps - v_true, state.velocity_covariance_ned_m2ps2);
           s.box_nis = state.box_nis;
+          s.range_observable = state.range_observable;
+          s.range_rel_std = state.range_rel_std;
           s.true_size_m = std::sqrt(object.size_m.y * object.size_m.z);
           s.size_m = state.size_m;
           {
@@ -252,13 +284,21 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
           if (track->updated && !s.clipped && q.z() > 0.0) {
             const Eigen::Vector3d h = true_measurement(q, true_size_m);
             const PinholeIntrinsics& cam = scene.camera();
-            // What the estimator takes (the tracker's box), and the bearing
-            // through the vehicle's reported attitude.
+            // What the estimator takes (the same measurement function, the
+            // vehicle's reported attitude), and the tracker's filtered box.
             const Eigen::Matrix3d camera_from_ned =
                 (ned_from_body(vehicle.attitude) * body_from_forward_camera(config.camera_tilt_down_rad)).transpose();
-            const Eigen::Vector3d zt = bearing_from_box(track->cx_px, track->cy_px, track->w_px, track->h_px, cam.fx_px,
+            const bool detected = config.use_detection_box && track->detected_w_px > 0.0f;
+            const double bx = detected ? track->detected_cx_px : track->cx_px;
+            const double by = detected ? track->detected_cy_px : track->cy_px;
+            const double bw = detected ? track->detected_w_px : track->w_px;
+            const double bh = detected ? track->detected_h_px : track->h_px;
+            const Eigen::Vector3d zt =
+                config.upright_box_size
+                    ? bearing_from_upright_box(bx, by, bw, bh, cam, camera_from_ned)
+                    : bearing_from_box(bx, by, bw, bh, cam.fx_px, cam.fy_px, cam.cx_px, cam.cy_px);
+            const Eigen::Vector3d zd = bearing_from_box(track->cx_px, track->cy_px, track->w_px, track->h_px, cam.fx_px,
                                                         cam.fy_px, cam.cx_px, cam.cy_px);
-            const Eigen::Vector3d zd = zt;
             s.du = zt.x() - h.x();
             s.dv = zt.y() - h.y();
             const Eigen::Vector3d q_seen = camera_from_ned * rel;
@@ -310,10 +350,10 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   append(&text,
          "# loom_sim state-eval: %d seeds (from %d) x %d sequences x %d frames (%dx%d, %.0f Hz, f = %.1f px, camera "
          "forward speed <= %.1f m/s), %d objects; truth boxes\n"
-         "# -> tracker -> obstacle state estimator (class %s: size %.2f m +-%.0f %%, speed std %.2f m/s, accel PSD "
+         "# -> tracker -> obstacle state estimator (class %s: size %.2f m, ln std %.0f %%, speed std %.2f m/s, accel PSD "
          "%.3g m^2/s^3; expansion cue %s); vehicle state %s\n",
          seeds, first_seed, sequences, spec.frames, spec.width_px, spec.height_px, spec.fps, focal_px,
-         spec.max_forward_speed_mps, objects, class_name.c_str(), prior.size_m(), 100.0 * prior.size_rel_std,
+         spec.max_forward_speed_mps, objects, class_name.c_str(), prior.size_m(), 100.0 * prior.size_log_std,
          prior.speed_std_mps, prior.accel_psd_m2_per_s3, config.expansion_cue_enabled ? "on" : "off",
          sensor_errors.enabled ? "through the sensor-error model (docs/sensor-errors.md)"
                                : "exact (--exact-telemetry: the truth, no latency)");
@@ -333,6 +373,8 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
   text += "\n## every state-frame\n" + range_table(samples, seed_list, 0.0, false);
   append(&text, "\n## states at least %.1f s old\n", kSettledAge_s);
   text += range_table(samples, seed_list, kSettledAge_s, false);
+  append(&text, "\n## states at least %.1f s old whose range is observable (range_observable)\n", kSettledAge_s);
+  text += range_table(samples, seed_list, kSettledAge_s, true);
   append(&text,
          "\n## consistency: states at least %.1f s old; NEES of the relative position and of the velocity (NED, 3 dof "
          "each) against the truth, NIS of the box update (3 dof); one value per track (its mean over its frames: the "
@@ -342,7 +384,8 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
          kSettledAge_s);
   text += consistency_table(samples, seed_list);
   append(&text,
-         "\n## box noise: the measurement the estimator took (the tracker's box) against the truth's projection h(x_true) = [X/Z, Y/Z, S/Z] (S = sqrt(width height)), "
+         "\n## box noise: the measurement the estimator took (the detection box, its size along the upright axes at the "
+         "reported attitude) against the truth's projection h(x_true) = [X/Z, Y/Z, S/Z] (S = sqrt(width height)), "
          "in the true camera axes and in the reported ones; boxes cut by the border or hidden in part left out; "
          "track_std: the std of the tracks' means; white: the std of the frame-to-frame change / sqrt 2; wander/rs: "
          "the std of the change over 0.5 s / sqrt(0.5 s); 1 px = %.5f rad\n",

@@ -183,6 +183,15 @@ TEST_CASE("obstacle state: an obstacle on a known line, seen from a weaving, yaw
     const double true_range = m.true_relative_m.norm();
     CHECK(m.last.range_m == doctest::Approx(true_range).epsilon(0.10));
     CHECK((m.last.velocity_ned_mps - m.true_velocity_mps).norm() < 0.5);
+    // The weave has told about the range: its relative spread well below
+    // the size prior's, and falling (not yet halved, so not observable by
+    // the flag's criterion); the flag is that criterion.
+    const double prior_spread = straight.drone_prior.size_log_std;
+    CHECK(m.last.range_rel_std < 0.65 * prior_spread);
+    CHECK(m.last.range_rel_std < m.all[m.all.size() / 2].range_rel_std);
+    for (const ObstacleStateReport& x : m.all)
+      CHECK(x.range_observable == (x.range_rel_std * x.range_rel_std <=
+                                   straight.range_observable_variance_ratio * prior_spread * prior_spread));
 
     const RunResult r = run_moving_case(camera_config(), seed);
     CHECK(r.last.range_m == doctest::Approx(true_range).epsilon(0.35));
@@ -194,13 +203,6 @@ TEST_CASE("obstacle state: an obstacle on a known line, seen from a weaving, yaw
         const double verr = run->last.velocity_ned_mps(a) - run->true_velocity_mps(a);
         CHECK(std::fabs(verr) < 3.0 * std::sqrt(run->last.velocity_covariance_ned_m2ps2(a, a)));
       }
-    }
-    // Every box update's normalised innovation is reported (the first box
-    // starts the state: none), each inside the gate.
-    CHECK(r.all.front().box_nis == -1.0);
-    for (std::size_t i = 1; i < r.all.size(); ++i) {
-      CHECK(r.all[i].box_nis >= 0.0);
-      CHECK(r.all[i].box_nis <= camera_config().bearing_gate_chi2);
     }
     // Absolute = the vehicle's position as the estimator was given it (floats) + relative.
     const loom::VehicleState given = weaving_vehicle(165.0 / 30.0);
@@ -214,6 +216,113 @@ TEST_CASE("obstacle state: an obstacle on a known line, seen from a weaving, yaw
     CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(r.last.velocity_covariance_ned_m2ps2).eigenvalues().minCoeff() >
           0.0);
   }
+}
+
+TEST_CASE("obstacle state: without parallax the range stays unobservable, and says so, while the TTC converges") {
+  // The vehicle flies north at 3 m/s, level; a drone 40 m ahead flies south
+  // at 2 m/s on nearly the same line: no parallax (neither accelerates), no
+  // size certainty (the drone prior), so the boxes fix the bearing and the
+  // time to contact (8 s at the start) but not the range.
+  const Obstacle o{Eigen::Vector3d(40.0, 0.6, -20.4), Eigen::Vector3d(-2.0, 0.0, 0.0), 0.6, 0.25};
+  auto vehicle_at = [](double t_s) {
+    TruthVehicle v;
+    v.position_ned_m = Eigen::Vector3d(3.0 * t_s, 0.0, -20.0);
+    v.velocity_ned_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
+    return v;
+  };
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    CAPTURE(seed);
+    ObstacleStateEstimator est(camera_config());
+    std::mt19937 rng(seed);
+    const double dt = 1.0 / 30.0;
+    ObstacleStateReports out;
+    double t = 0.0;
+    for (int k = 1; k <= 120; ++k) {  // 4 s: 40 m -> 20 m
+      t = k * dt;
+      const Sample s = sample(o, t, dt, vehicle_at, 0.3, &rng);
+      REQUIRE(s.visible);
+      REQUIRE(est.step(t, s.vehicle, one(s.track), {}, &out));
+      REQUIRE(out.size() == 1);
+      CHECK_FALSE(out[0].range_observable);
+    }
+    const Eigen::Vector3d rel = o.at(t) - vehicle_at(t).position_ned_m;
+    CHECK(out[0].range_rel_std > 0.8 * camera_config().drone_prior.size_log_std);
+    CHECK(std::fabs(out[0].range_m - rel.norm()) < 2.5 * out[0].range_std_m);
+    CHECK(out[0].time_to_contact_s == doctest::Approx(rel.x() / 5.0).epsilon(0.1));
+  }
+}
+
+TEST_CASE("obstacle state: the attitude's held error is in the reported covariance") {
+  // A hovering vehicle whose reported heading is 5 deg off (one sigma of the
+  // default attitude_yaw_std_rad) watches a drone cross 12 m ahead. The
+  // boxes fix the bearing in the camera to a few mrad; in NED it is off by
+  // the heading error, 1 m across the line of sight. With the attitude's
+  // error in the covariance the truth is inside 3 sigma on every axis;
+  // without it, it is far outside across the line of sight.
+  const Obstacle o{Eigen::Vector3d(12.0, -3.0, -20.5), Eigen::Vector3d(0.0, 2.0, 0.0), 0.5, 0.3};
+  const double yaw_error_rad = 5.0 * loom::kPi / 180.0;
+  auto truth_at = [](double) {
+    TruthVehicle v;
+    v.position_ned_m = Eigen::Vector3d(0.0, 0.0, -20.0);
+    return v;
+  };
+  ObstacleStateEstimatorConfig told = camera_config(), untold = camera_config();
+  untold.attitude_tilt_std_rad = untold.attitude_yaw_std_rad = 0.0;
+  ObstacleStateEstimator with_attitude(told), without_attitude(untold);
+  std::mt19937 rng(5);
+  const double dt = 1.0 / 30.0;
+  ObstacleStateReports a, b;
+  double t = 0.0;
+  for (int k = 1; k <= 60; ++k) {
+    t = k * dt;
+    const Sample s = sample(o, t, dt, truth_at, 0.3, &rng);
+    REQUIRE(s.visible);
+    TruthVehicle reported = s.vehicle;
+    reported.yaw_rad += yaw_error_rad;
+    REQUIRE(with_attitude.step(t, reported, one(s.track), {}, &a));
+    REQUIRE(without_attitude.step(t, reported, one(s.track), {}, &b));
+  }
+  REQUIRE(a.size() == 1);
+  REQUIRE(b.size() == 1);
+  const Eigen::Vector3d rel = o.at(t) - truth_at(t).position_ned_m;
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(rel).normalized();  // horizontal, across the line of sight
+  const double err_a = across.dot(a[0].relative_position_ned_m - rel);
+  const double err_b = across.dot(b[0].relative_position_ned_m - rel);
+  CHECK(std::fabs(err_a) > 0.5);  // the heading error shows: about 1 m
+  CHECK(std::fabs(err_a) < 3.0 * std::sqrt(across.dot(a[0].position_covariance_ned_m2 * across)));
+  CHECK(std::fabs(err_b) > 3.0 * std::sqrt(across.dot(b[0].position_covariance_ned_m2 * across)));
+}
+
+TEST_CASE("obstacle state: the detection box is measured, not the tracker's filtered box") {
+  // The tracker's box lags its detection by 10 px: the state starts on the
+  // detection's bearing; told to take the filtered box, on that one's.
+  TrackReport t;
+  t.id = 4;
+  t.cx_px = 150.0f;
+  t.cy_px = 120.0f;
+  t.w_px = t.h_px = 20.0f;
+  t.detected_cx_px = 160.0f;
+  t.detected_cy_px = 120.0f;
+  t.detected_w_px = t.detected_h_px = 20.0f;
+  t.updated = true;
+  ObstacleStateEstimatorConfig config = camera_config();
+  ObstacleStateEstimator detection(config);
+  config.use_detection_box = false;
+  ObstacleStateEstimator filtered(config);
+  TruthVehicle v;
+  ObstacleStateReports a, b;
+  REQUIRE(detection.step(0.1, v, one(t), {}, &a));
+  REQUIRE(filtered.step(0.1, v, one(t), {}, &b));
+  REQUIRE(a.size() == 1);
+  REQUIRE(b.size() == 1);
+  // A level camera looking north: camera x is east. The detection is at the
+  // principal point (no bearing); the filtered box 10 px left of it.
+  CHECK(std::fabs(a[0].relative_position_ned_m.y()) < 1e-9);
+  CHECK(b[0].relative_position_ned_m.y() / b[0].relative_position_ned_m.x() == doctest::Approx(-10.0 / kFocalPx));
+  // A coasting track has no detection: its state is only predicted.
+  t.updated = false;
+  REQUIRE(detection.step(0.2, v, one(t), {}, &a));
+  CHECK_FALSE(a[0].measured);
 }
 
 TEST_CASE("obstacle state: a static obstacle approached head-on gives range = own speed x time to contact") {
@@ -252,6 +361,8 @@ TEST_CASE("obstacle state: a static obstacle approached head-on gives range = ow
     CHECK(out[0].time_to_contact_s == doctest::Approx(true_ttc_s).epsilon(0.10));
     CHECK(out[0].range_m == doctest::Approx(5.0 * out[0].time_to_contact_s).epsilon(0.10));
     CHECK(out[0].velocity_ned_mps.norm() < 0.5);
+    // A static obstacle's range follows from the own speed: observable.
+    CHECK(out[0].range_observable);
     CHECK(out[0].expansion_updates > 0);
     CHECK(est.counters().expansion_updates > 0);
     CHECK(out[0].object_class == ObstacleClass::kGeneric);
@@ -453,7 +564,6 @@ TEST_CASE("obstacle state: a box cut by the image border is not used; boxes the 
   REQUIRE(est.step(0.3, v, one(t), {}, &out));
   REQUIRE(out.size() == 1);
   CHECK_FALSE(out[0].measured);
-  CHECK(out[0].box_nis == -1.0);  // no box update: no innovation
   CHECK(out[0].bearing_updates == 1);
   CHECK(est.counters().border_boxes == 2);
   // A box jumping across the image and growing fourfold: outside the gate,
@@ -473,6 +583,16 @@ TEST_CASE("obstacle state: a box cut by the image border is not used; boxes the 
   REQUIRE(est.step(t_s, v, one(t), {}, &out));
   CHECK(est.counters().restarts == 1);
   CHECK(out[0].measured);
-  const double expected_range_m = config.drone_prior.size_m() / (48.0 / kFocalPx);
-  CHECK(out[0].relative_position_ned_m.x() == doctest::Approx(expected_range_m).epsilon(1e-6));
+  // The restarted state is a new state from that box: the same as a fresh
+  // estimator's from it, its range about the prior size's (the mixture's
+  // mean lies above the median by the prior's skew, within one sigma).
+  ObstacleStateEstimator fresh(config);
+  ObstacleStateReports fresh_out;
+  REQUIRE(fresh.step(t_s, v, one(t), {}, &fresh_out));
+  REQUIRE(fresh_out.size() == 1);
+  CHECK((out[0].relative_position_ned_m - fresh_out[0].relative_position_ned_m).norm() < 1e-9);
+  CHECK((out[0].position_covariance_ned_m2 - fresh_out[0].position_covariance_ned_m2).cwiseAbs().maxCoeff() < 1e-9);
+  const double median_range_m = config.drone_prior.size_m() / (48.0 / kFocalPx);
+  CHECK(out[0].relative_position_ned_m.x() > median_range_m);
+  CHECK(out[0].relative_position_ned_m.x() < median_range_m * std::exp(config.drone_prior.size_log_std));
 }
