@@ -97,6 +97,7 @@ RangeBankConfig ObstacleStateEstimator::bank_config(ObstacleClass object_class) 
   c.filter.obstacle_accel_psd_m2_per_s3 = prior.accel_psd_m2_per_s3;
   c.size_median_m = prior.size_m();
   c.size_log_std = prior.size_log_std;
+  c.evidence_correlation_s = config_.box_error_correlation_s;
   return c;
 }
 

@@ -145,6 +145,13 @@ struct ObstacleStateEstimatorConfig {
   // the image's, which the camera's roll inflates.
   bool use_detection_box = true;
   bool upright_box_size = true;
+  // How long the boxes' errors stay with them (s): the range bank counts one
+  // box's evidence in this time (RangeBankConfig::evidence_correlation_s).
+  // 1 s: the rendered truth boxes' (docs/obstacle-state.md, "The box
+  // noise"); a detector's boxes, cluster extents that keep their split of
+  // object and background from frame to frame, are no less correlated.
+  // 0: white box errors (each frame independent).
+  double box_error_correlation_s = 1.0;
   // The vehicle's state as the autopilot reports it (docs/sensor-errors.md,
   // "Values"). Its velocity (the EKF's control): a Gauss-Markov error of
   // these stationary standard deviations (m/s per axis: the GPS velocity

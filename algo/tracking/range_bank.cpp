@@ -61,6 +61,7 @@ bool RangeBank::predict(double dt_s, const Eigen::Vector3d& own_velocity_mps,
   bool all = true;
   for (BearingEkf& f : filters_) all = f.predict(dt_s, own_velocity_mps, own_velocity_error_psd) && all;
   own_velocity_mps_ = own_velocity_mps;
+  since_update_s_ += dt_s;
   mix();
   return all;
 }
@@ -106,19 +107,23 @@ bool RangeBank::update(const BearingMeasurement& z) {
   pooled /= total;
   const Eigen::LLT<Eigen::Matrix3d> llt(pooled);
   if (llt.info() != Eigen::Success) return false;
+  // One box's share of the evidence: the time it covers over the errors' correlation time.
+  const double T = config_.evidence_correlation_s;
+  const double share = T > 0.0 ? std::fmin(1.0, since_update_s_ / T) : 1.0;
   // Each hypothesis updated in place (BearingEkf::update leaves a refused one as it was).
   bool any = false;
   double lowest = 0.0;
   for (int k = 0; k < kRangeBankSize; ++k) {
     ok[k] = ok[k] && filters_[k].update(z);
     if (!ok[k]) continue;
-    log_weights_[k] += -0.5 * llt.matrixL().solve(y[k]).squaredNorm();
+    log_weights_[k] += -0.5 * share * llt.matrixL().solve(y[k]).squaredNorm();
     if (!any || log_weights_[k] < lowest) lowest = log_weights_[k];
     any = true;
   }
   if (!any) return false;
   for (int k = 0; k < kRangeBankSize; ++k)
     if (!ok[k]) log_weights_[k] = lowest + std::log(config_.min_weight_ratio);
+  since_update_s_ = 0.0;
   normalise_weights();
   mix();
   return true;

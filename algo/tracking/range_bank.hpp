@@ -30,9 +30,10 @@
 // same for all: a static structure is static whatever its size) makes of
 // them. With one absolute PSD the far hypotheses would predict a smoother
 // image motion and win on every straight flyer.
-// Weights: w_k <- w_k exp(-y_k^T S^-1 y_k / 2) at each box update, y_k the
-// hypothesis's innovation, S = sum w_k S_k their pooled innovation
-// covariance; normalised; a weight is held at min_weight_ratio of the
+// Weights: w_k <- w_k exp(-(dt / T) y_k^T S^-1 y_k / 2) at each box update,
+// y_k the hypothesis's innovation, S = sum w_k S_k their pooled innovation
+// covariance, dt the time since the last box, T evidence_correlation_s (the
+// boxes' errors' correlation time: a tempered likelihood); normalised; a weight is held at min_weight_ratio of the
 // largest, never zero, so that a hypothesis can come back. The pooled S,
 // not each hypothesis's own: the hypotheses' own S_k differ by how much
 // unmodelled motion each expects in angle (the vehicle's velocity error,
@@ -63,6 +64,16 @@ struct RangeBankConfig {
   // 1e-9 is far below any weight that matters in the mixture (a hypothesis
   // 6 sigma off in one box), yet lets it recover.
   double min_weight_ratio = 1e-9;
+  // The boxes' errors are not white: a box keeps most of its error from one
+  // frame to the next (the solid's perspective, its turning, the attitude's
+  // slow error), over about this long (s): on the rendered set the error's
+  // spread is reached by its slow wander in (std / wander)^2 = 0.8-1.5 s
+  // (docs/obstacle-state.md, "The box noise"). The hypotheses' likelihoods
+  // count one box's evidence in that time, not each frame's as if
+  // independent (a tempered likelihood: the exponent dt / this): frames
+  // inside it tell the hypotheses apart no more than one would. 0: every
+  // frame counts fully.
+  double evidence_correlation_s = 1.0;
 };
 
 class RangeBank {
@@ -129,6 +140,7 @@ class RangeBank {
   BearingState mean_ = BearingState::Zero();
   BearingCovariance covariance_ = BearingCovariance::Identity();
   Eigen::Vector3d own_velocity_mps_ = Eigen::Vector3d::Zero();
+  double since_update_s_ = 0.0;  // predicted time since the last box update
   bool initialised_ = false;
 };
 

@@ -175,9 +175,13 @@ TEST_CASE("obstacle state: an obstacle on a known line, seen from a weaving, yaw
   //   velocity may wander, so the scale is held less firmly): the truth
   //   within 3 sigma of the reported covariance, on the range and on each
   //   NED axis, and the range within 35 %.
+  // The boxes' noise here is white (drawn per frame): the estimator is told
+  // so (box_error_correlation_s = 0), in both models.
+  ObstacleStateEstimatorConfig white = camera_config();
+  white.box_error_correlation_s = 0.0;
   for (std::uint32_t seed = 1; seed <= 5; ++seed) {
     CAPTURE(seed);
-    ObstacleStateEstimatorConfig straight = camera_config();
+    ObstacleStateEstimatorConfig straight = white;
     straight.drone_prior.accel_psd_m2_per_s3 = 0.05;
     const RunResult m = run_moving_case(straight, seed);
     const double true_range = m.true_relative_m.norm();
@@ -193,7 +197,7 @@ TEST_CASE("obstacle state: an obstacle on a known line, seen from a weaving, yaw
       CHECK(x.range_observable == (x.range_rel_std * x.range_rel_std <=
                                    straight.range_observable_variance_ratio * prior_spread * prior_spread));
 
-    const RunResult r = run_moving_case(camera_config(), seed);
+    const RunResult r = run_moving_case(white, seed);
     CHECK(r.last.range_m == doctest::Approx(true_range).epsilon(0.35));
     CHECK(std::fabs(r.last.range_m - true_range) < 3.0 * r.last.range_std_m);
     for (const RunResult* run : {&m, &r}) {
@@ -340,6 +344,7 @@ TEST_CASE("obstacle state: a static obstacle approached head-on gives range = ow
   };
   ObstacleStateEstimatorConfig config = camera_config();
   config.default_class = ObstacleClass::kGeneric;
+  config.box_error_correlation_s = 0.0;  // the boxes' noise here is white, drawn per frame
   for (std::uint32_t seed = 1; seed <= 5; ++seed) {
     CAPTURE(seed);
     ObstacleStateEstimator est(config);

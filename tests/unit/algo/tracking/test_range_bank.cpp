@@ -155,3 +155,29 @@ TEST_CASE("range bank: refused inputs leave it unchanged") {
   CHECK(bank.state() == x);
   CHECK(bank.covariance() == P);
 }
+
+TEST_CASE("range bank: a box's evidence is shared over the errors' correlation time") {
+  // The same boxes, told white (every frame counts) and told correlated over
+  // 1 s: each 1/30 s box moves the log-weights 30 times less.
+  RangeBankConfig white = drone_bank(), correlated = drone_bank();
+  white.evidence_correlation_s = 0.0;
+  correlated.evidence_correlation_s = 1.0;
+  RangeBank a(white), b(correlated);
+  const Eigen::Vector3d w(1.0, 0.0, 2.0);
+  REQUIRE(a.initialise(BearingMeasurement(0.1, 0.0, 0.04)));
+  REQUIRE(b.initialise(BearingMeasurement(0.1, 0.0, 0.04)));
+  REQUIRE(a.predict(kDt, w));
+  REQUIRE(b.predict(kDt, w));
+  double before[kRangeBankSize];
+  for (int k = 0; k < kRangeBankSize; ++k) before[k] = a.weight(k);
+  const BearingMeasurement z(0.1, 0.0, 0.04);  // what a still object would give: the hypotheses disagree
+  REQUIRE(a.update(z));
+  REQUIRE(b.update(z));
+  for (int k = 1; k < kRangeBankSize; ++k) {
+    CAPTURE(k);
+    const double da = std::log(a.weight(k) / a.weight(0)) - std::log(before[k] / before[0]);
+    const double db = std::log(b.weight(k) / b.weight(0)) - std::log(before[k] / before[0]);
+    REQUIRE(std::fabs(da) > 1e-6);
+    CHECK(db == doctest::Approx(da * kDt / 1.0).epsilon(1e-6));
+  }
+}
