@@ -104,6 +104,9 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
       text_option("--data", "the data folder"),
       flag_option("--no-expansion-cue", "no expansion cue"),
       flag_option("--exact-telemetry", "the vehicle's true state (no sensor errors, no latency)"),
+      flag_option("--filtered-box", "the estimator takes the tracker's filtered box, not its detection box"),
+      flag_option("--axis-aligned-box", "the box's size along the image's axes, not the object's upright ones"),
+      real_option("--own-velocity-time-constant-s", 0, 10, "s", "the own velocity's low-pass (0: none)"),
       real_option("--speed-std-mps", 0.001, 100, "m/s", "speed prior sigma"),
       real_option("--accel-psd", 0.001, 1000, "m^2/s^3", "acceleration noise density"),
       real_option("--size-m", 0.01, 100, "m", "size prior (median)"),
@@ -144,6 +147,10 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
     config.attitude_tilt_std_rad = config.attitude_yaw_std_rad = 0.0;
     config.own_velocity_time_constant_s = 0.0;
   }
+  config.use_detection_box = !args.has("--filtered-box");
+  config.upright_box_size = !args.has("--axis-aligned-box");
+  config.own_velocity_time_constant_s =
+      args.get_double("--own-velocity-time-constant-s", config.own_velocity_time_constant_s);
   config.filter.angular_size_rel_noise = args.get_double("--size-noise", config.filter.angular_size_rel_noise);
   config.filter.bearing_noise = args.get_double("--bearing-noise", config.filter.bearing_noise);
   // The chosen class's priors, for sensitivity runs (docs/obstacle-state.md).

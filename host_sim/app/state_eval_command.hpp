@@ -22,8 +22,9 @@ namespace loom::host {
 // Options: --out OUT [--seeds N (5) --seed S (1) --sequences K (12) --frames F (90)
 //   --width PX (320) --height PX --class drone|person|generic --no-expansion-cue --exact-telemetry --data DIR
 //   --camera-speed-mps V (0.8: the intruder set's; the camera's forward speed is drawn in [0, V])
-//   --speed-std-mps --accel-psd --size-m (the class prior), --size-noise --bearing-noise (the EKF's
-//   measurement noise, rad): for sensitivity runs].
+//   --speed-std-mps --accel-psd --size-m --size-log-std (the class prior), --size-noise (a fraction)
+//   --bearing-noise (rad) (the EKF's measurement noise), --filtered-box --axis-aligned-box
+//   --own-velocity-time-constant-s (the estimator's measurement and control): for sensitivity runs].
 // 0 on success, 1 when a sequence cannot be drawn or written, 2 for bad options.
 int run_state_eval_command(const CliArgs& args, const char* default_data_dir);
 
