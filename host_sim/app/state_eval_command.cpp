@@ -2,7 +2,6 @@
 #include "host_sim/app/state_eval_command.hpp"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -47,16 +46,6 @@ Eigen::Vector3d ned(const WorldVec& v) { return Eigen::Vector3d(v.x, v.y, v.z); 
 BoundingBox to_box(const PixelBox& b) {
   return BoundingBox{static_cast<float>(b.x_px), static_cast<float>(b.y_px), static_cast<float>(b.x_px + b.w_px),
                      static_cast<float>(b.y_px + b.h_px)};
-}
-
-void append(std::string* text, const char* format, ...) __attribute__((format(printf, 2, 3)));
-void append(std::string* text, const char* format, ...) {
-  char line[768];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(line, sizeof line, format, args);
-  va_end(args);
-  *text += line;
 }
 
 bool parse_class(const std::string& name, loom::ObstacleClass* out) {
@@ -342,7 +331,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
       "error_across_m,std_across_m\n";
   std::vector<double> object_speeds, own_speeds;
   for (const StateSample& s : samples) {
-    append(&csv,
+    append_format(&csv,
            "%d,%d,%d,%u,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%.4f,%.4f,%.4f,%d,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,"
            "%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
            s.seed, s.sequence, s.frame, s.track_id, s.object_id, s.motion, s.true_range_m, s.range_m, s.range_std_m,
@@ -354,7 +343,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
     own_speeds.push_back(s.own_speed_mps);
   }
   std::string text;
-  append(&text,
+  append_format(&text,
          "# loom_sim state-eval: %d seeds (from %d) x %d sequences x %d frames (%dx%d, %.0f Hz, f = %.1f px, camera "
          "forward speed <= %.1f m/s), %d objects; truth boxes\n"
          "# -> tracker -> obstacle state estimator (class %s: size %.2f m, ln std %.0f %%, speed std %.2f m/s, accel PSD "
@@ -364,7 +353,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
          prior.speed_std_mps, prior.accel_psd_m2_per_s3, config.expansion_cue_enabled ? "on" : "off",
          sensor_errors.enabled ? "through the sensor-error model (docs/sensor-errors.md)"
                                : "exact (--exact-telemetry: the truth, no latency)");
-  append(&text,
+  append_format(&text,
          "# samples %zu (state-frames matched to a truth object), unmatched %d, frames without a vehicle state %d; "
          "speed over ground: objects median %.2f m/s, camera median %.2f m/s; object size sqrt(w h) median %.2f m "
          "(%.2f - %.2f)\n"
@@ -374,15 +363,15 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
          quantile_of(own_speeds, 0.5), quantile_of(object_sizes, 0.5), quantile_of(object_sizes, 0.0),
          quantile_of(object_sizes, 1.0), totals.border_boxes, totals.gated_boxes, totals.restarts,
          totals.expansion_updates, totals.expansion_gated, totals.refused_births, totals.refused_steps);
-  append(&text,
+  append_format(&text,
          "# range error |range - true| (m, and %% of the true range), velocity error |v - v_true| (m/s), binned by the "
          "true range; in2sig: share with |range error| <= 2 range_std_m\n");
   text += "\n## every state-frame\n" + range_table(samples, seed_list, 0.0, false);
-  append(&text, "\n## states at least %.1f s old\n", kSettledAge_s);
+  append_format(&text, "\n## states at least %.1f s old\n", kSettledAge_s);
   text += range_table(samples, seed_list, kSettledAge_s, false);
-  append(&text, "\n## states at least %.1f s old whose range is observable (range_observable)\n", kSettledAge_s);
+  append_format(&text, "\n## states at least %.1f s old whose range is observable (range_observable)\n", kSettledAge_s);
   text += range_table(samples, seed_list, kSettledAge_s, true);
-  append(&text,
+  append_format(&text,
          "\n## consistency: states at least %.1f s old; NEES of the relative position and of the velocity (NED, 3 dof "
          "each) against the truth, NIS of the box update (3 dof); one value per track (its mean over its frames: the "
          "frames of a track are correlated, the tracks are not), K tracks; band: two-sided 95 %% of chi2(3 K) / K; "
@@ -390,7 +379,7 @@ int run_state_eval_command(const CliArgs& args, const char* default_data_dir) {
          "7.81 (95 %% when consistent)\n",
          kSettledAge_s);
   text += consistency_table(samples, seed_list);
-  append(&text,
+  append_format(&text,
          "\n## box noise: the measurement the estimator took (the detection box, its size along the upright axes at the "
          "reported attitude) against the truth's projection h(x_true) = [X/Z, Y/Z, S/Z] (S = sqrt(width height)), "
          "in the true camera axes and in the reported ones; boxes cut by the border or hidden in part left out; "

@@ -29,16 +29,6 @@ constexpr Bin kBins[] = {{"<5 m", 0.0, 5.0},     {"5-10 m", 5.0, 10.0}, {"10-20 
                          {">20 m", 20.0, 1e30}, {"any", 0.0, 1e30}};
 constexpr int kBinCount = static_cast<int>(sizeof kBins / sizeof kBins[0]);
 
-void append(std::string* text, const char* format, ...) __attribute__((format(printf, 2, 3)));
-void append(std::string* text, const char* format, ...) {
-  char line[768];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(line, sizeof line, format, args);
-  va_end(args);
-  *text += line;
-}
-
 struct BinStats {
   std::size_t n = 0;
   double range_med_m = NAN, range_p90_m = NAN, rel_med = NAN, rel_p90 = NAN, vel_med_mps = NAN, vel_p90_mps = NAN;
@@ -70,10 +60,10 @@ BinStats stats_of(const std::vector<const StateSample*>& samples) {
 
 void append_row(std::string* text, const char* who, const char* bin, const BinStats& s) {
   if (s.n == 0) {
-    append(text, "%-8s %-8s %6zu      -      -      -      -      -      -      -\n", who, bin, s.n);
+    append_format(text, "%-8s %-8s %6zu      -      -      -      -      -      -      -\n", who, bin, s.n);
     return;
   }
-  append(text, "%-8s %-8s %6zu %6.2f %6.2f %5.0f%% %5.0f%% %6.2f %6.2f %5.0f%%\n", who, bin, s.n, s.range_med_m,
+  append_format(text, "%-8s %-8s %6zu %6.2f %6.2f %5.0f%% %5.0f%% %6.2f %6.2f %5.0f%%\n", who, bin, s.n, s.range_med_m,
          s.range_p90_m, 100.0 * s.rel_med, 100.0 * s.rel_p90, s.vel_med_mps, s.vel_p90_mps, 100.0 * s.within_2sigma);
 }
 
@@ -212,10 +202,19 @@ std::vector<const StateSample*> select(const std::vector<StateSample>& samples, 
 
 }  // namespace
 
+void append_format(std::string* text, const char* format, ...) {
+  char line[768];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  *text += line;
+}
+
 std::string range_table(const std::vector<StateSample>& samples, const std::vector<int>& seeds, double min_age_s,
                         bool observable_only) {
   std::string text;
-  append(&text, "%-8s %-8s %6s %6s %6s %6s %6s %6s %6s %6s\n", "seed", "range", "n", "med_m", "p90_m", "med%",
+  append_format(&text, "%-8s %-8s %6s %6s %6s %6s %6s %6s %6s %6s\n", "seed", "range", "n", "med_m", "p90_m", "med%",
          "p90%", "vel_med", "vel_p90", "in2sig");
   BinStats worst[kBinCount];
   bool any[kBinCount] = {};
@@ -244,7 +243,7 @@ std::string range_table(const std::vector<StateSample>& samples, const std::vect
 std::string consistency_table(const std::vector<StateSample>& samples, const std::vector<int>& seeds) {
   std::string text;
   const double q95 = chi_square_quantile(kSampleQuantile, kStateDof);
-  append(&text, "%-6s %4s %-29s %-29s %-29s %-29s %7s %7s\n", "seed", "K", "NEES_pos [95% band]", "NEES_vel [95% band]",
+  append_format(&text, "%-6s %4s %-29s %-29s %-29s %-29s %7s %7s\n", "seed", "K", "NEES_pos [95% band]", "NEES_vel [95% band]",
          "NIS_box [95% band]", "NEES_pos last frame", "pos<q95", "nis<q95");
   int inside = 0, counted = 0;
   auto row = [&](const char* who, int seed) {
@@ -269,7 +268,7 @@ std::string consistency_table(const std::vector<StateSample>& samples, const std
       ++counted;
       if (pos.band.contains(pos.mean)) ++inside;
     }
-    append(&text, "%-6s %4d %-29s %-29s %-29s %-29s %6.0f%% %6.0f%%\n", who, pos.k, cell(pos).c_str(),
+    append_format(&text, "%-6s %4d %-29s %-29s %-29s %-29s %6.0f%% %6.0f%%\n", who, pos.k, cell(pos).c_str(),
            cell(vel).c_str(), cell(nis).c_str(), cell(last).c_str(),
            n_pos > 0 ? 100.0 * double(in_pos) / double(n_pos) : NAN,
            n_nis > 0 ? 100.0 * double(in_nis) / double(n_nis) : NAN);
@@ -280,7 +279,7 @@ std::string consistency_table(const std::vector<StateSample>& samples, const std
     row(who, seed);
   }
   row("all", -1);
-  append(&text, "NEES_pos inside its band on %d of %d seeds\n", inside, counted);
+  append_format(&text, "NEES_pos inside its band on %d of %d seeds\n", inside, counted);
   return text;
 }
 
@@ -302,11 +301,11 @@ std::string box_noise_table(const std::vector<StateSample>& samples, const std::
   };
   std::string text;
   for (const Quantity& q : kQuantities) {
-    append(&text, "%s\n%-10s %7s %10s %10s %10s %10s %10s\n", q.name, "seed", "n", "mean", "std", "track_std", "white",
+    append_format(&text, "%s\n%-10s %7s %10s %10s %10s %10s %10s\n", q.name, "seed", "n", "mean", "std", "track_std", "white",
            "wander/rs");
     auto row = [&](const char* who, const std::vector<const StateSample*>& set) {
       const Moments m = moments_of(set, q.value);
-      append(&text, "%-10s %7zu %+10.5f %10.5f %10.5f %10.5f %10.5f\n", who, m.n, m.mean, m.std, m.bias_std,
+      append_format(&text, "%-10s %7zu %+10.5f %10.5f %10.5f %10.5f %10.5f\n", who, m.n, m.mean, m.std, m.bias_std,
              m.white_std, m.wander_per_sqrt_s);
     };
     for (int seed : seeds) {
@@ -327,7 +326,7 @@ std::string box_noise_table(const std::vector<StateSample>& samples, const std::
 std::string size_table(const std::vector<double>& sizes_m, const std::vector<int>& object_seeds,
                        const std::vector<int>& seeds) {
   std::string text;
-  append(&text, "%-10s %5s %9s %9s\n", "seed", "n", "median_m", "ln_std");
+  append_format(&text, "%-10s %5s %9s %9s\n", "seed", "n", "median_m", "ln_std");
   auto row = [&](const char* who, int seed, bool except) {
     std::vector<double> v, ln;
     for (std::size_t i = 0; i < sizes_m.size(); ++i) {
@@ -335,7 +334,7 @@ std::string size_table(const std::vector<double>& sizes_m, const std::vector<int
       v.push_back(sizes_m[i]);
       ln.push_back(std::log(sizes_m[i]));
     }
-    append(&text, "%-10s %5zu %9.3f %9.3f\n", who, v.size(), quantile_of(v, 0.5), std_of(ln));
+    append_format(&text, "%-10s %5zu %9.3f %9.3f\n", who, v.size(), quantile_of(v, 0.5), std_of(ln));
   };
   for (int seed : seeds) {
     char who[16];

@@ -45,6 +45,9 @@ struct StateSample {
   double rate_error_per_s = NAN;
 };
 
+// printf into the end of *text (one line of a report, up to 767 characters).
+void append_format(std::string* text, const char* format, ...) __attribute__((format(printf, 2, 3)));
+
 // Samples at least this old make the "settled" tables and the consistency.
 inline constexpr double kSettledAge_s = 1.0;
 
