@@ -1,6 +1,6 @@
-// What start-up needs to know: image size, camera rate and each method's
-// parameters. Defaults are for the paper's camera at 30 Hz. The task
-// budgets are in the timetable (firmware/task_table.hpp).
+// What start-up needs to know: image size, camera rate, the board and each
+// method's parameters. Defaults are for the paper's camera at 30 Hz. The
+// task budgets are in the board's timetable (firmware/board_profiles.hpp).
 #pragma once
 #include <cstdint>
 
@@ -10,6 +10,7 @@
 #include "algo/planning/decision.hpp"
 #include "algo/planning/execution_loop.hpp"
 #include "algo/planning/static_obstacle_memory.hpp"
+#include "firmware/board_profiles.hpp"
 #include "firmware/fault_monitor.hpp"
 #include "algo/planning/planning_obstacles.hpp"
 #include "algo/motion/motion_detector.hpp"
@@ -34,16 +35,19 @@ struct PlanningConfig {
   // detector last flagged it (algo/planning/static_obstacle_memory.hpp).
   StaticObstacleMemoryConfig still_obstacles{};
   // One edge simulation with its constraint check and TreeExpand's
-  // bookkeeping (us). Measured on the 2-core development host at 30-39 us
-  // (tests/unit/firmware/test_plan_task.cpp prints it; docs/timing-budget.md);
-  // a target measures its own and sets it here.
-  float edge_cost_us = 40.0f;
+  // bookkeeping (us). 0 (the default): the board's figure
+  // (BoardProfile::plan_edge_cost_us); set to override it, e.g. with a
+  // target's own measurement (docs/timing-budget.md).
+  float edge_cost_us = 0.0f;
   // The share of the plan task's budget TreeExpand may spend (the rest:
   // line 2's prediction, the check of line 11, the adapters).
   float tree_budget_fraction = 0.8f;
 };
 
 struct AppConfig {
+  // Whose timetable the loop runs (firmware/board_profiles.hpp): the
+  // development host's by default, loom_flight's `board` key on a board.
+  BoardId board = BoardId::kWorkstation;
   int width_px = 640;
   int height_px = 480;
   double camera_rate_hz = 30.0;

@@ -1,8 +1,8 @@
 // DetectionApp's perception tasks (firmware/task_table.hpp): capture reads
 // a frame into a pool slot and finds the vehicle's state at its capture
-// time; detect takes the frame over (its health assessed, the frontal
-// detector run on it, seed 000); motion and track add the moving obstacles
-// (seed 001 III.1-2). Each task moves the frame's record one stage on
+// time; the first of detect and motion that runs takes the frame over (its
+// health assessed); detect runs the frontal detector on it (seed 000);
+// motion and track add the moving obstacles (seed 001 III.1-2). Each task moves the frame's record one stage on
 // (firmware/frame_record.hpp).
 #include "firmware/detection_app.hpp"
 
@@ -86,25 +86,33 @@ FrameState DetectionApp::frame_state_at(std::int64_t t_us) {
   return fs;
 }
 
+// The frame capture filled becomes the current one, its health assessed.
+// Whichever perception task runs first in the tick takes it: detect, or
+// motion on the frames detect leaves to it (firmware/board_profiles.hpp).
+bool DetectionApp::take_captured_frame() {
+  if (captured_.stage != FrameStage::kCaptured) return false;
+  if (current_.stage != FrameStage::kEmpty)  // log never ran: free its frame before reusing the record
+    frames_.release(current_.slot.data);
+  current_ = captured_;
+  captured_ = FrameRecord{};
+  current_.stage = FrameStage::kTaken;
+  // Dark, saturated and garbled frames never reach the detectors: they
+  // would measure the noise. They do not refresh the detection time either,
+  // so a run of them also ends in the stale hover. A frame of the wrong
+  // size goes on, and each detector refuses it itself (ExpansionSkip::kBadFrame).
+  current_.verdict = fault_watch_.assess(current_.frame.image);
+  if (!current_.usable()) ++counters_.unusable_frames;
+  return true;
+}
+
 void DetectionApp::detect_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
-  if (app.captured_.stage != FrameStage::kCaptured) return;
-  if (app.current_.stage != FrameStage::kEmpty)  // log never ran: free its frame before reusing the record
-    app.frames_.release(app.current_.slot.data);
-  app.current_ = app.captured_;
-  app.captured_ = FrameRecord{};
+  app.take_captured_frame();
   FrameRecord& rec = app.current_;
+  if (rec.stage != FrameStage::kTaken) return;
   rec.stage = FrameStage::kDetected;
+  if (!rec.usable()) return;
   const hal::CameraFrame& f = rec.frame;
-  // Dark, saturated and garbled frames never reach the detector: it would
-  // measure the noise. They do not refresh the detection time either, so
-  // a run of them also ends in the stale hover. A frame of the wrong size
-  // goes on to the detector, which refuses it (ExpansionSkip::kBadFrame).
-  rec.verdict = app.fault_watch_.assess(f.image);
-  if (!rec.went_to_detector()) {
-    ++app.counters_.unusable_frames;
-    return;
-  }
   const ExpansionResult& r =
       app.detector_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6, f.source_id, rec.camera);
   deliberate_slowdown(f.image);  // off (returns at once) unless a test build sets it
@@ -116,13 +124,17 @@ void DetectionApp::detect_task(void* self) {
   if (r.hover) ++app.counters_.hover_frames;
 }
 
-// Moving obstacles, seed 001 III.1: on the frame detect has just taken
-// (still in its slot until log releases it), with its camera state for the
-// detector's ego-motion rules (not valid: the image-only detector).
+// Moving obstacles, seed 001 III.1: on the current frame (detect's, or
+// taken here on the frames detect does not run; still in its slot until log
+// releases it), with its camera state for the detector's ego-motion rules
+// (not valid: the image-only detector). With motion off it still takes the
+// frame, so that a board whose detect runs on every other frame logs the others.
 void DetectionApp::motion_task(void* self) {
   auto& app = *static_cast<DetectionApp*>(self);
+  app.take_captured_frame();
   FrameRecord& rec = app.current_;
-  if (!app.config_.motion_enabled || rec.stage != FrameStage::kDetected || !rec.went_to_detector()) return;
+  const bool fresh = rec.stage == FrameStage::kTaken || rec.stage == FrameStage::kDetected;
+  if (!app.config_.motion_enabled || !fresh || !rec.usable()) return;
   const hal::CameraFrame& f = rec.frame;
   rec.motion_status = app.motion_.process(f.image, static_cast<double>(f.timestamp_us) * 1e-6,
                                           &app.motion_detections_, nullptr, app.observer_, rec.camera);

@@ -28,10 +28,12 @@ bool DetectionApp::uses_planner(DecisionPolicy policy) {
   return policy == DecisionPolicy::kReactiveOnly || policy == DecisionPolicy::kFull;
 }
 
-int DetectionApp::plan_edge_budget(const PlanningConfig& planning) {
-  const double budget_us = static_cast<double>(task_row(TaskId::kPlan).budget_us) * planning.tree_budget_fraction;
+int DetectionApp::plan_edge_budget(const PlanningConfig& planning, const BoardProfile& board) {
+  const TaskRow& plan = fw::task_row(board.rows, board.row_count, TaskId::kPlan);
+  const double budget_us = static_cast<double>(plan.budget_us) * planning.tree_budget_fraction;
   const int attempts = std::max(planning.execution.max_plan_attempts_per_step, 1);
-  const double edges = planning.edge_cost_us > 0.0f ? budget_us / (attempts * planning.edge_cost_us) : 0.0;
+  const float edge_cost_us = planning.edge_cost_us > 0.0f ? planning.edge_cost_us : board.plan_edge_cost_us;
+  const double edges = edge_cost_us > 0.0f ? budget_us / (attempts * edge_cost_us) : 0.0;
   return std::max(1, static_cast<int>(edges));
 }
 
@@ -128,17 +130,25 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
     }
   }
 
-  // The scheduler's rows from the timetable (firmware/task_table.hpp).
-  const TimetableError timetable = check_timetable(kTaskTable, kTaskCount);
-  if (timetable != TimetableError::kOk) return fail(to_string(timetable));
-  Task table[kTaskCount];
-  for (std::size_t i = 0; i < kTaskCount; ++i) {
-    const TaskRow& row = kTaskTable[i];
+  // The scheduler's rows from the board's timetable (firmware/board_profiles.hpp),
+  // checked again at the camera rate configured: the compile-time check
+  // holds at the profile's own rate only.
+  const BoardProfile& b = board();
+  const TimetableCheck timetable = check_timetable(b.rows, b.row_count, config_.camera_rate_hz);
+  if (!timetable.ok()) return fail(to_string(timetable.error));
+  const double period_us = 1e6 / config_.camera_rate_hz;
+  Task table[kTaskIdCount];
+  for (std::size_t i = 0; i < b.row_count; ++i) {
+    const TaskRow& row = b.rows[i];
     if (row.id == TaskId::kDetect) detect_row_ = i;
-    table[i] = Task{task_function(row.id), this, row.name, config_.camera_rate_hz / row.frames_per_run,
-                    row.budget_us, row.priority};
+    table[i] = Task{task_function(row.id),      this,        row.name,
+                    config_.camera_rate_hz / row.frames_per_run, row.budget_us, row.priority,
+                    static_cast<std::int64_t>(std::llround(row.phase_frames * period_us))};
   }
-  const TableCheck check = scheduler_.init(table);
+  // Half a frame of tolerance keeps each task on its own frames whatever
+  // the rounding of the period and of its interval (Scheduler::init).
+  const TableCheck check =
+      scheduler_.init(Span<const Task>(table, b.row_count), static_cast<std::int64_t>(period_us / 2));
   if (!check.ok()) return fail(to_string(check.error));
   fault_watch_ = FaultWatch(config_.faults, config_.width_px, config_.height_px);
   pools_->seal();
@@ -164,7 +174,7 @@ bool DetectionApp::init_planner() {
   void* memory = pools_->carve("planner", sizeof(ExecutionLoop), alignof(ExecutionLoop));
   if (memory == nullptr) return false;
   PlanningConfig& p = config_.planning;
-  p.execution.edge_budget_per_plan = plan_edge_budget(p);
+  p.execution.edge_budget_per_plan = plan_edge_budget(p, board());
   if (config_.decision_policy == DecisionPolicy::kReactiveOnly) p.execution.tree_expand_enabled = false;
   // The execution loop's tick is the plan task's period.
   p.execution.command_latency_s =

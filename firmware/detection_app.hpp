@@ -40,6 +40,7 @@
 #include "firmware/pool_mat_allocator.hpp"
 #include "firmware/scheduler.hpp"
 #include "firmware/state_history.hpp"
+#include "firmware/board_profiles.hpp"
 #include "firmware/task_table.hpp"
 #include "hal/autopilot.hpp"
 #include "hal/camera.hpp"
@@ -160,9 +161,14 @@ class DetectionApp {
   static std::size_t startup_bytes(const AppConfig& config);
   // Whether a policy runs the plan task.
   static bool uses_planner(DecisionPolicy policy);
-  // TreeExpand's edge simulations per plan from the plan row's budget:
-  // budget_us * tree_budget_fraction / (max_plan_attempts_per_step * edge_cost_us).
-  static int plan_edge_budget(const PlanningConfig& planning);
+  // TreeExpand's edge simulations per plan from the board's plan row:
+  // budget_us * tree_budget_fraction / (max_plan_attempts_per_step * edge
+  // cost), the edge cost PlanningConfig::edge_cost_us when set, else the
+  // board's (BoardProfile::plan_edge_cost_us).
+  static int plan_edge_budget(const PlanningConfig& planning, const BoardProfile& board);
+  // The board this app runs the timetable of (AppConfig::board), and its row of a task.
+  const BoardProfile& board() const { return board_profile(config_.board); }
+  const TaskRow& task_row(TaskId id) const { return fw::task_row(board().rows, board().row_count, id); }
   void print_memory_map(std::FILE* out) const { pools_->print_memory_map(out); }
   const Scheduler& scheduler() const { return scheduler_; }
   // Host tools: see each task run (Scheduler::set_task_observer).
@@ -185,6 +191,9 @@ class DetectionApp {
   static void log_task(void* self);
   void step_obstacle_states();
   void take_states();
+  // The first perception task of a tick makes the captured frame the
+  // current one (firmware/frame_record.hpp); false when there is none.
+  bool take_captured_frame();
   FrameState frame_state_at(std::int64_t t_us);
   void navigate(double now, bool stale, FaultReaction reaction, const VehicleState& state, bool state_ok);
   FaultReaction step_fault_watch(double now, bool stale, bool state_ok, const VehicleState& state);

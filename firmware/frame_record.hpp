@@ -1,10 +1,12 @@
 // One camera frame on its way down the timetable (firmware/task_table.hpp;
 // docs/architecture.md, "One frame through the timetable"): what each task
 // added to it, so that the next task asks the record, not a flag. capture
-// fills a record (kCaptured) and detect takes it over (kDetected), motion
+// fills a record (kCaptured), the first perception task of the tick takes it
+// over (kTaken), detect runs on it (kDetected), motion
 // adds its detections (kMoved), track its tracks (kTracked); decide notes
 // the command and the decision it made while the frame was the current
-// one; log hands the record to the sink and frees the slot (kEmpty). The
+// one (a board whose detect and motion take turns gives each frame one of
+// the two: firmware/board_profiles.hpp); log hands the record to the sink and frees the slot (kEmpty). The
 // results a record names live with the task that made them (the
 // detector's last result, the tracker's reports, the planner's output)
 // and hold until that task runs again; the record only points at them.
@@ -29,8 +31,9 @@ namespace loom::fw {
 
 enum class FrameStage : std::uint8_t {
   kEmpty,     // no frame: the slot is free
-  kCaptured,  // in a pool slot, its vehicle state found; detect has not taken it
-  kDetected,  // detect took it: assessed, and given to the detector when usable
+  kCaptured,  // in a pool slot, its vehicle state found; no perception task has taken it
+  kTaken,     // the current frame, assessed (DetectionApp::take_captured_frame)
+  kDetected,  // detect ran: given to the detector when usable
   kMoved,     // motion ran on it (its detections and status set)
   kTracked,   // track stepped the tracks with its detections
 };
@@ -44,9 +47,9 @@ struct FrameRecord {
   // when the state is not usable): what the detectors predict the
   // vehicle's own image motion from (docs/ego-motion.md).
   CameraState camera{};
-  // detect: the frame's verdict (firmware/frame_health.hpp); usable frames
-  // (and frames of the wrong size, which the detector refuses itself) went
-  // to the detector, whose result is `detection`.
+  // The frame's verdict when taken (firmware/frame_health.hpp); usable
+  // frames (and frames of the wrong size, which the detectors refuse
+  // themselves) go to the detectors; detect's result is `detection`.
   FrameVerdict verdict = FrameVerdict::kUsable;
   const ExpansionResult* detection = nullptr;
   // motion and track (seed 001 III.1-2).
@@ -59,8 +62,8 @@ struct FrameRecord {
   const Decision* decision = nullptr;     // navigation on: the decision's output
   hal::VehicleCommand command = hal::VehicleCommand::kContinueMission;  // the command in force
 
-  bool went_to_detector() const {
-    return stage >= FrameStage::kDetected && (verdict == FrameVerdict::kUsable || verdict == FrameVerdict::kWrongSize);
+  bool usable() const {
+    return stage >= FrameStage::kTaken && (verdict == FrameVerdict::kUsable || verdict == FrameVerdict::kWrongSize);
   }
 };
 

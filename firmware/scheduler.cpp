@@ -25,12 +25,14 @@ const char* to_string(TableError error) {
     case TableError::kPeriodTooLong: return "task rate_hz must be >= 1e-3 (a period of at most 1000 s)";
     case TableError::kBadBudget: return "task budget_us must be > 0";
     case TableError::kNotSortedByPriority: return "task table is not sorted by priority (lower first)";
+    case TableError::kBadPhase: return "task phase_us must be >= 0 and below its interval";
   }
   return "?";
 }
 
-TableCheck Scheduler::init(Span<const Task> table) {
+TableCheck Scheduler::init(Span<const Task> table, std::int64_t due_tolerance_us) {
   tasks_.clear();
+  due_tolerance_us_ = due_tolerance_us > 0 ? due_tolerance_us : 0;
   started_ = false;
   lifetime_ = LoopStats{};
   window_ = LoopStats{};
@@ -63,12 +65,12 @@ TickResult Scheduler::tick(std::int64_t tick_budget_us, std::int64_t skip_budget
   const std::int64_t now_us = schedule_clock_.now_us();
   const std::int64_t tick_start_us = duration_timer_.now_us();
   if (!started_) {
-    for (std::size_t i = 0; i < tasks_.size(); ++i) next_due_us_[i] = now_us;
+    for (std::size_t i = 0; i < tasks_.size(); ++i) next_due_us_[i] = now_us + tasks_[i].phase_us;
     started_ = true;
   }
 
   for (std::size_t i = 0; i < tasks_.size(); ++i) {
-    if (now_us < next_due_us_[i]) continue;
+    if (now_us + due_tolerance_us_ < next_due_us_[i]) continue;
     const std::int64_t time_left_us = skip_budget_us - (duration_timer_.now_us() - tick_start_us);
     if (tasks_[i].budget_us > time_left_us) {
       // Stays due: it is considered again next tick, and counted again.
@@ -76,7 +78,8 @@ TickResult Scheduler::tick(std::int64_t tick_budget_us, std::int64_t skip_budget
       ++result.tasks_skipped;
       continue;
     }
-    const std::int64_t late_us = now_us - next_due_us_[i];
+    // Early by at most the tolerance counts as on time.
+    const std::int64_t late_us = now_us > next_due_us_[i] ? now_us - next_due_us_[i] : 0;
     run_task(i, late_us);
     ++result.tasks_run;
     // Next grid point after now: on time gives due + interval; late by k

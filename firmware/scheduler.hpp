@@ -39,6 +39,10 @@ struct Task {
   double rate_hz;          // how often it is due; interval_us = round(1e6 / rate_hz)
   std::int64_t budget_us;  // the promised longest run; a longer run is an overrun
   std::uint8_t priority;   // lower runs first within a tick
+  // First due this long after the first tick (0 .. interval): a task at
+  // half the camera rate with phase_us of one camera period runs on the
+  // frames its twin at phase 0 leaves free (firmware/task_table.hpp).
+  std::int64_t phase_us = 0;
 };
 
 // Why a table was refused; kOk when it was accepted.
@@ -52,6 +56,7 @@ enum class TableError : std::uint8_t {
   kPeriodTooLong,        // rate_hz below kMinTaskRate_hz: the interval would not fit the grid's int64 us
   kBadBudget,            // budget_us <= 0
   kNotSortedByPriority,  // a row has a lower priority number than the one above it
+  kBadPhase,             // phase_us outside [0, interval)
 };
 
 const char* to_string(TableError error);
@@ -83,6 +88,7 @@ constexpr TableCheck check_table(const Task* tasks, std::size_t count) {
     if (!(t.rate_hz > 0.0 && t.rate_hz <= kMaxTaskRate_hz)) return {TableError::kBadRate, row};
     if (t.rate_hz < kMinTaskRate_hz) return {TableError::kPeriodTooLong, row};
     if (t.budget_us <= 0) return {TableError::kBadBudget, row};
+    if (t.phase_us < 0 || static_cast<double>(t.phase_us) >= 1e6 / t.rate_hz) return {TableError::kBadPhase, row};
     if (i > 0 && t.priority < tasks[i - 1].priority) return {TableError::kNotSortedByPriority, row};
   }
   return {};
@@ -141,11 +147,16 @@ class Scheduler {
   Scheduler& operator=(const Scheduler&) = delete;
 
   // Checks and copies the table and clears every statistic. On error the
-  // scheduler holds no table and tick() does nothing.
-  TableCheck init(Span<const Task> table);
+  // scheduler holds no table and tick() does nothing. due_tolerance_us: a
+  // task counts as due this long before its grid time, so that a loop
+  // ticking once per camera frame, whose ticks come a microsecond early or
+  // late against the grid (a 33,333 us period against a 66,667 us interval),
+  // keeps every task on its own frames; the camera loop passes half a frame
+  // period (DetectionApp::init), 0 keeps the exact grid.
+  TableCheck init(Span<const Task> table, std::int64_t due_tolerance_us = 0);
   template <std::size_t N>
-  TableCheck init(const Task (&table)[N]) {
-    return init(Span<const Task>(table, N));
+  TableCheck init(const Task (&table)[N], std::int64_t due_tolerance_us = 0) {
+    return init(Span<const Task>(table, N), due_tolerance_us);
   }
 
   // Runs the tasks that are due, in table (= priority) order, within
@@ -180,6 +191,7 @@ class Scheduler {
   TaskStats stats_[cap::kMaxTasks];
   std::int64_t interval_us_[cap::kMaxTasks] = {};
   std::int64_t next_due_us_[cap::kMaxTasks] = {};
+  std::int64_t due_tolerance_us_ = 0;
   bool started_ = false;
   LoopStats lifetime_;
   LoopStats window_;

@@ -1,15 +1,22 @@
 // The module's timetable: one const row per task, read like ArduCopter's
 // scheduler_tasks[] (docs/scheduler.md). The loop ticks once per camera
-// period; a task's rate is the camera rate divided by frames_per_run, its
-// budget is the longest run it promises (docs/timing-budget.md explains
-// each figure), and within a tick lower priority numbers run first.
+// period; a task runs every frames_per_run-th frame, on the frames whose
+// index modulo frames_per_run is its phase, so that two heavy tasks at half
+// the camera rate can take turns; its budget is the longest run it promises
+// (docs/timing-budget.md explains each figure), and within a tick lower
+// priority numbers run first. Each board has its own table
+// (firmware/board_profiles.hpp); check_timetable() proves that every frame's
+// due budgets, with the scheduler's own cost and a stated margin, fit the
+// camera period (ArduPilot's AP_Scheduler compares the same sum with its loop
+// period).
 //
 // The frame flows down the table in one tick: capture fills a pool slot,
-// detect measures the size expansion (seed 000, Algorithm 1), motion finds
-// moving obstacles (seed 001, III.1), track keeps them (seed 001, III.2),
-// plan runs the execution loop of seed 001 III.3 (Algorithm 2) on the
-// obstacles' predictions, decide commands the autopilot, log hands the frame's results to the sink
-// and frees the slot.
+// the first perception task due takes it over (its health assessed), detect
+// measures the size expansion (seed 000, Algorithm 1), motion finds moving
+// obstacles (seed 001, III.1), track keeps them (seed 001, III.2), plan runs
+// the execution loop of seed 001 III.3 (Algorithm 2) on the obstacles'
+// predictions, decide commands the autopilot, log hands the frame's results
+// to the sink and frees the slot.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -24,63 +31,101 @@ struct TaskRow {
   TaskId id;
   const char* name;
   int frames_per_run;      // 1: every camera frame
+  int phase_frames;        // runs on frames whose index % frames_per_run is this (0 .. frames_per_run - 1)
   std::int64_t budget_us;  // a longer run is an overrun (counted, docs/scheduler.md)
   std::uint8_t priority;
 };
 
-// clang-format off
-inline constexpr TaskRow kTaskTable[] = {
-  // task              name       frames_per_run  budget_us  priority
-  {TaskId::kCapture,   "capture", 1,               4000,     0},  // read one frame into a pool slot
-  {TaskId::kDetect,    "detect",  1,              30000,     1},  // describe, match, measure
-  {TaskId::kMotion,    "motion",  1,              12000,     2},  // corners, LK, homography, B image, clusters
-  {TaskId::kTrack,     "track",   1,               1000,     3},  // Kalman tracks, association, the obstacle list
-  // plan: 10 Hz (every 3rd frame at 30 Hz), the execution loop's own tick
-  // (ExecutionConfig::command_latency_s = 0.1 s). 10 ms: one third of a
-  // camera period, spread over the two frames it skips; the planner is
-  // anytime, its TreeExpand budget is this budget in edge simulations
-  // (PlanningConfig::edge_cost_us, docs/timing-budget.md).
-  {TaskId::kPlan,      "plan",    3,              10000,     4},
-  {TaskId::kDecide,    "decide",  1,                500,     5},  // one command or velocity setpoint
-  {TaskId::kLog,       "log",     1,               8000,     6},  // host sinks write CSV rows and pictures
-};
-// clang-format on
-inline constexpr std::size_t kTaskCount = std::size(kTaskTable);
+// What the fit test keeps free of every frame: a share of the period for
+// what the table does not see (the kernel, the camera driver's interrupt,
+// the autopilot link's reads between ticks, jitter of the frame's arrival)
+// and the scheduler's own bookkeeping per tick (one clock reading per task
+// and the statistics: a few hundred instructions, rounded up to 100 us so
+// that the figure holds on the slowest board, docs/timing-budget.md).
+inline constexpr double kTimetableMargin = 0.10;  // fraction of the camera period
+inline constexpr std::int64_t kSchedulerOverhead_us = 100;
+// The longest cycle of frames the fit test walks (the least common multiple
+// of the rows' frames_per_run); a longer one is refused rather than walked.
+inline constexpr int kMaxTimetableCycle_frames = 120;
 
 // Why the timetable was refused at start-up; kOk when accepted.
-enum class TimetableError : std::uint8_t { kOk, kWrongTaskCount, kTaskMissing, kTaskTwice, kBadFramesPerRun };
+enum class TimetableError : std::uint8_t {
+  kOk,
+  kWrongTaskCount,
+  kTaskMissing,
+  kTaskTwice,
+  kBadFramesPerRun,
+  kBadPhase,
+  kBadBudget,
+  kBadCameraRate,
+  kCycleTooLong,
+  kOverPeriod,
+};
 
-// Every task exactly once, each rate at most one run a frame. The scheduler
-// checks the rest (names, budgets, priority order) when it takes the table.
-constexpr TimetableError check_timetable(const TaskRow* rows, std::size_t count) {
-  if (count != kTaskIdCount) return TimetableError::kWrongTaskCount;
+// What the fit test found: the error, and for kOverPeriod the frame of the
+// cycle whose due budgets are largest, their sum and what a frame allows.
+struct TimetableCheck {
+  TimetableError error = TimetableError::kOk;
+  int worst_frame = 0;                 // index in the cycle of the fullest frame
+  std::int64_t worst_frame_us = 0;     // its due budgets plus kSchedulerOverhead_us
+  std::int64_t frame_allowance_us = 0; // the camera period less kTimetableMargin of it
+  constexpr bool ok() const { return error == TimetableError::kOk; }
+};
+
+constexpr std::int64_t greatest_common_divisor(std::int64_t a, std::int64_t b) {
+  while (b != 0) {
+    const std::int64_t r = a % b;
+    a = b;
+    b = r;
+  }
+  return a;
+}
+
+// Every task exactly once, each rate at most one run a frame, each phase
+// inside its cycle, and every frame's due budgets (with the scheduler's
+// overhead) inside the camera period less the margin. The scheduler checks
+// the rest (names, priority order) when it takes the table.
+constexpr TimetableCheck check_timetable(const TaskRow* rows, std::size_t count, double camera_rate_hz) {
+  TimetableCheck c;
+  if (count != kTaskIdCount) return {TimetableError::kWrongTaskCount};
   bool seen[kTaskIdCount] = {};
+  std::int64_t cycle = 1;
   for (std::size_t i = 0; i < count; ++i) {
     const auto id = static_cast<std::size_t>(rows[i].id);
-    if (id >= kTaskIdCount) return TimetableError::kTaskMissing;
-    if (seen[id]) return TimetableError::kTaskTwice;
+    if (id >= kTaskIdCount) return {TimetableError::kTaskMissing};
+    if (seen[id]) return {TimetableError::kTaskTwice};
     seen[id] = true;
-    if (rows[i].frames_per_run < 1) return TimetableError::kBadFramesPerRun;
+    if (rows[i].frames_per_run < 1 || rows[i].frames_per_run > kMaxTimetableCycle_frames)
+      return {TimetableError::kBadFramesPerRun};
+    if (rows[i].phase_frames < 0 || rows[i].phase_frames >= rows[i].frames_per_run) return {TimetableError::kBadPhase};
+    if (rows[i].budget_us <= 0) return {TimetableError::kBadBudget};
+    cycle = cycle / greatest_common_divisor(cycle, rows[i].frames_per_run) * rows[i].frames_per_run;
+    if (cycle > kMaxTimetableCycle_frames) return {TimetableError::kCycleTooLong};
   }
-  return TimetableError::kOk;
+  // Written so that NaN fails too; 1 to 1000 Hz is every camera there is.
+  if (!(camera_rate_hz >= 1.0 && camera_rate_hz <= 1000.0)) return {TimetableError::kBadCameraRate};
+  const double period_us = 1e6 / camera_rate_hz;
+  c.frame_allowance_us = static_cast<std::int64_t>(period_us * (1.0 - kTimetableMargin));
+  for (std::int64_t frame = 0; frame < cycle; ++frame) {
+    std::int64_t sum = kSchedulerOverhead_us;
+    for (std::size_t i = 0; i < count; ++i)
+      if (frame % rows[i].frames_per_run == rows[i].phase_frames) sum += rows[i].budget_us;
+    if (sum > c.worst_frame_us) {
+      c.worst_frame_us = sum;
+      c.worst_frame = static_cast<int>(frame);
+    }
+  }
+  if (c.worst_frame_us > c.frame_allowance_us) c.error = TimetableError::kOverPeriod;
+  return c;
 }
-static_assert(check_timetable(kTaskTable, kTaskCount) == TimetableError::kOk, "the task table is malformed");
 
 const char* to_string(TimetableError error);
 
-// The row of a task (every task has one: check_timetable).
-constexpr const TaskRow& task_row(TaskId id) {
+// The row of a task in a table that passed check_timetable (every task has one).
+constexpr const TaskRow& task_row(const TaskRow* rows, std::size_t count, TaskId id) {
   std::size_t i = 0;
-  while (i + 1 < kTaskCount && kTaskTable[i].id != id) ++i;
-  return kTaskTable[i];
-}
-
-// Sum of the budgets of the tasks due every frame: what one tick promises.
-constexpr std::int64_t per_frame_budget_us(const TaskRow* rows, std::size_t count) {
-  std::int64_t sum = 0;
-  for (std::size_t i = 0; i < count; ++i)
-    if (rows[i].frames_per_run == 1) sum += rows[i].budget_us;
-  return sum;
+  while (i + 1 < count && rows[i].id != id) ++i;
+  return rows[i];
 }
 
 }  // namespace loom::fw

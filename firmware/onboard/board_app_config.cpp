@@ -29,6 +29,7 @@ double diagonal_fov_deg(const OnboardConfig& config) {
 
 AppConfig to_app_config(const OnboardConfig& config) {
   AppConfig app;
+  app.board = static_cast<BoardId>(config.board);
   app.width_px = config.width_px;
   app.height_px = config.height_px;
   app.camera_rate_hz = config.fps_hz;

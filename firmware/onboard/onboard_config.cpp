@@ -12,6 +12,7 @@
 #include "core/capacities.hpp"
 #include "core/decimal_number.hpp"
 #include "core/edit_distance.hpp"
+#include "firmware/board_profiles.hpp"
 #include "firmware/onboard/config_refusal.hpp"
 #include "firmware/onboard/source_syntax.hpp"
 
@@ -50,6 +51,12 @@ const KeySpec kKeys[] = {
      &C::height_px, nullptr, nullptr, nullptr},
     {"fps", KeyType::kReal, 1, 240, "Hz", "30", "", "camera frame rate; the loop ticks at this rate", nullptr,
      &C::fps_hz, nullptr, nullptr},
+    // docs/timing-budget.md, "Board profiles": the board's timetable (which
+    // task runs on which frame, each budget), checked against fps at start-up.
+    {"board", KeyType::kChoice, 0, 0, "", "workstation", kBoardProfileChoices,
+     "the board whose timetable the loop runs: pi4 (320x240 at 30 Hz, detect and motion taking turns at 15 Hz), "
+     "pi5 and jetson_orin_nano (640x480 at 30 Hz), workstation (every task on every frame)",
+     &C::board, nullptr, nullptr, nullptr},
     // 79.3 deg horizontal is the detector's default 92 deg diagonal at 4:3.
     // The detector's ROI is sized from the diagonal field of view (seed 000,
     // section 3.1: a 92 deg diagonal camera), so that is the one given here,

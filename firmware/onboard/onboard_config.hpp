@@ -48,6 +48,7 @@ struct OnboardConfig {
   double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;  // 0: from fov_diag_deg (fx), fx (fy), the centre (cx, cy)
   char link[kMaxTextChars] = "";
   int autopilot = 0;
+  int board = 0;  // BoardId: the `board` key's words are kBoardProfileChoices, in BoardId's order
   double safety_margin_m = 0;
   double cruise_speed_mps = 0;
   double max_altitude_m = 0;

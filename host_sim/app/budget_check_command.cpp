@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "firmware/task_table.hpp"
+#include "firmware/board_profiles.hpp"
 #include "host_sim/app/budget_workload.hpp"
 #include "host_sim/app/callgrind_task_counter.hpp"
 #include "host_sim/app/instruction_budget.hpp"
@@ -24,32 +24,66 @@ namespace loom::host {
 
 namespace {
 
-struct Size {
-  int width_px;
-  int height_px;
-};
-// The two camera sizes the budgets are for (docs/timing-budget.md).
-constexpr Size kSizes[] = {{320, 240}, {640, 480}};
+// The boards the gate holds by default (docs/timing-budget.md, "Board
+// profiles"): the slowest at 320x240 and the one that runs 640x480 on every frame.
+constexpr const char* kDefaultProfiles = "pi4,pi5";
 
 constexpr OptionSpec kOptions[] = {
-    int_option("--frames", 2, 1000, "frames", "frames per rendered set (approach, intruders) at each size"),
-    text_option("--budgets", "the instruction budgets CSV"),
+    int_option("--frames", 2, 1000, "frames", "frames per rendered set (approach, intruders) for each board"),
+    text_option("--profile", "board profiles, comma-separated (firmware/board_profiles.hpp; default pi4,pi5)"),
     text_option("--baseline", "the baseline CSV"),
     flag_option("--update-baseline", "rewrite the baseline with this run's counts"),
-    flag_option("--budget-report-only", "a task over its instruction budget is reported, not failed (the baseline gate stays)"),
     text_option("--valgrind", "the valgrind executable"),
-    int_option("--jobs", 1, 2, "processes", "sizes counted at the same time"),
+    int_option("--jobs", 1, 2, "processes", "boards counted at the same time"),
     text_option("--keep", "a new folder to keep the rendered sets and the callgrind dumps in"),
-    // Internal: one size's workload, run by budget-check under callgrind.
-    flag_option("--workload", "internal: run one size's workload under callgrind"),
-    int_option("--width", 16, 1280, "px", "internal: the workload's image width"),
-    int_option("--height", 16, 960, "px", "internal: the workload's image height"),
+    // Internal: one board's workload, run by budget-check under callgrind.
+    flag_option("--workload", "internal: run one board's workload under callgrind"),
     text_option("--dir", "internal: the workload's folder (rendered sets, outputs)"),
 };
 
 int fail(const std::string& why, int status) { return command_error("budget-check", why, status); }
 
-std::string size_name(const Size& s) { return std::to_string(s.width_px) + "x" + std::to_string(s.height_px); }
+std::string size_name(const fw::BoardProfile& b) {
+  return std::string(b.name) + " (" + std::to_string(b.width_px) + "x" + std::to_string(b.height_px) + ", " +
+         std::to_string(static_cast<int>(b.camera_rate_hz)) + " Hz)";
+}
+
+BudgetWorkloadSpec workload_of(const fw::BoardProfile& b, int frames) {
+  BudgetWorkloadSpec spec;
+  spec.board = b.id;
+  spec.width_px = b.width_px;
+  spec.height_px = b.height_px;
+  spec.frame_rate_hz = b.camera_rate_hz;
+  spec.frames_per_set = frames;
+  return spec;
+}
+
+// "pi4,pi5" into profiles; false naming the first unknown or instruction-less one.
+bool parse_profiles(const std::string& text, std::vector<const fw::BoardProfile*>* out, std::string* error) {
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string name = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const fw::BoardProfile* b = fw::find_board_profile(name.c_str());
+    if (b == nullptr) {
+      *error = "--profile: '" + name + "' is not one of " + fw::kBoardProfileChoices;
+      return false;
+    }
+    if (!(b->instructions_per_s > 0)) {
+      *error = "--profile: " + name + " has no instructions per second (" + b->instructions_source + ")";
+      return false;
+    }
+    for (const fw::BoardProfile* seen : *out)
+      if (seen == b) {
+        *error = "--profile: " + name + " given twice";
+        return false;
+      }
+    out->push_back(b);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return true;
+}
 
 // The child: the workload with the counter installed.
 int run_workload(const CliArgs& args) {
@@ -57,10 +91,9 @@ int run_workload(const CliArgs& args) {
     return fail("built without <valgrind/callgrind.h> (install valgrind and configure again)", 1);
   if (!running_under_valgrind())
     return fail("--workload runs under valgrind --tool=callgrind only (budget-check starts it)", 2);
-  BudgetWorkloadSpec spec;
-  spec.width_px = args.get_int("--width", spec.width_px);
-  spec.height_px = args.get_int("--height", spec.height_px);
-  spec.frames_per_set = args.get_int("--frames", spec.frames_per_set);
+  const fw::BoardProfile* board = fw::find_board_profile(args.get("--profile", "").c_str());
+  if (board == nullptr) return fail("--workload needs one --profile", 2);
+  const BudgetWorkloadSpec spec = workload_of(*board, args.get_int("--frames", 30));
   const std::string dir = args.get("--dir", "");
   if (dir.empty()) return fail("--workload needs --dir", 2);
   CallgrindTaskCounter counter;
@@ -77,19 +110,16 @@ std::string self_executable() {
   return path;
 }
 
-// One size: render the sets (natively), start the workload under callgrind.
+// One board: render the sets (natively), start the workload under callgrind.
 struct SizeRun {
-  Size size{};
+  const fw::BoardProfile* board = nullptr;
   std::string dir;
   sitl::ChildProcess child;
   bool started = false;
 };
 
 bool start_size(const std::string& valgrind, const std::string& self, int frames, SizeRun* run, std::string* error) {
-  BudgetWorkloadSpec spec;
-  spec.width_px = run->size.width_px;
-  spec.height_px = run->size.height_px;
-  spec.frames_per_set = frames;
+  const BudgetWorkloadSpec spec = workload_of(*run->board, frames);
   if (::mkdir(run->dir.c_str(), 0755) != 0) {
     *error = "cannot create " + run->dir;
     return false;
@@ -104,10 +134,8 @@ bool start_size(const std::string& valgrind, const std::string& self, int frames
                                          self,
                                          "budget-check",
                                          "--workload",
-                                         "--width",
-                                         std::to_string(spec.width_px),
-                                         "--height",
-                                         std::to_string(spec.height_px),
+                                         "--profile",
+                                         run->board->name,
                                          "--frames",
                                          std::to_string(frames),
                                          "--dir",
@@ -122,13 +150,15 @@ std::string wait_for(sitl::ChildProcess* child) {
   return how;
 }
 
-// Per task of the table (in table order): runs, mean and max of the dumps.
-std::vector<TaskInstructions> summarise(const Size& size, const std::vector<CallgrindRun>& runs) {
+// Per task of the board's table (in table order): runs, mean and max of the dumps.
+std::vector<TaskInstructions> summarise(const fw::BoardProfile& board, const std::vector<CallgrindRun>& runs) {
   std::vector<TaskInstructions> out;
-  for (const fw::TaskRow& row : fw::kTaskTable) {
+  for (std::size_t i = 0; i < board.row_count; ++i) {
+    const fw::TaskRow& row = board.rows[i];
     TaskInstructions t;
-    t.width_px = size.width_px;
-    t.height_px = size.height_px;
+    t.profile = board.name;
+    t.width_px = board.width_px;
+    t.height_px = board.height_px;
     t.task = row.name;
     double total = 0;
     for (const CallgrindRun& r : runs) {
@@ -153,20 +183,56 @@ std::string verdict_text(const BudgetVerdict& v) {
   return "FAIL:" + text.substr(0, text.size() - 1);
 }
 
-// Prints one size's table; false when a task fails.
-bool print_size(const Size& size, const std::vector<TaskInstructions>& counts,
-                const std::vector<InstructionBudget>& budgets, const std::vector<BaselineRow>& baseline,
-                bool budget_report_only) {
-  std::printf("\n%s: instructions per run (x86-64, callgrind Ir)\n", size_name(size).c_str());
+// The fullest frame of the cycle in instructions: per frame index of the
+// timetable's cycle, the sum of the due tasks' longest runs (each task's
+// worst run assumed on every frame it is due: an upper bound), against the
+// board's frame allowance. False when over.
+bool print_whole_frame(const fw::BoardProfile& board, const std::vector<TaskInstructions>& counts) {
+  int cycle = 1;
+  for (std::size_t i = 0; i < board.row_count; ++i) {
+    const int k = board.rows[i].frames_per_run;
+    cycle = static_cast<int>(cycle / fw::greatest_common_divisor(cycle, k) * k);
+  }
+  double worst_max = 0, worst_mean = 0;
+  int worst_frame = 0;
+  for (int frame = 0; frame < cycle; ++frame) {
+    double sum_max = 0, sum_mean = 0;
+    for (std::size_t i = 0; i < board.row_count; ++i) {
+      const fw::TaskRow& row = board.rows[i];
+      if (frame % row.frames_per_run != row.phase_frames) continue;
+      for (const TaskInstructions& c : counts)
+        if (c.task == row.name) {
+          sum_max += c.max_instr;
+          sum_mean += c.mean_instr;
+        }
+    }
+    if (sum_max > worst_max) {
+      worst_max = sum_max;
+      worst_mean = sum_mean;
+      worst_frame = frame;
+    }
+  }
+  const double allowance = frame_allowance_instr(board);
+  const bool ok = worst_max <= allowance;
+  std::printf("%-8s %5s %13.0f %13.0f %13.0f %9.1f  %s (frame %d of its %d-frame cycle: the due tasks' means, "
+              "their longest runs, the frame's allowance)\n",
+              "frame", "", worst_mean, worst_max, allowance, 100.0 * (allowance - worst_max) / allowance,
+              ok ? "ok" : "FAIL: over the frame", worst_frame, cycle);
+  return ok;
+}
+
+// Prints one board's table; false when a task fails.
+bool print_size(const fw::BoardProfile& board, const std::vector<TaskInstructions>& counts,
+                const std::vector<InstructionBudget>& budgets, const std::vector<BaselineRow>& baseline) {
+  std::printf("\n%s: instructions per run (x86-64, callgrind Ir; %s, %.3g instructions/s: %s)\n",
+              size_name(board).c_str(), board.board, board.instructions_per_s, board.instructions_source);
   std::printf("%-8s %5s %13s %13s %13s %9s %13s %8s %13s %8s  %s\n", "task", "runs", "mean_instr", "max_instr",
               "budget_instr", "margin_%", "base_max", "d_max_%", "base_mean", "d_mean_%", "verdict");
   bool ok = true;
   for (const TaskInstructions& c : counts) {
-    const InstructionBudget* b = find_budget(budgets, size.width_px, size.height_px, c.task);
-    const BaselineRow* base = find_baseline(baseline, size.width_px, size.height_px, c.task);
-    BudgetVerdict v = judge_task(c, *b, base != nullptr ? &base->counts : nullptr);
-    const bool over = v.over_budget;
-    if (budget_report_only) v.over_budget = false;
+    const InstructionBudget* b = find_budget(budgets, board.name, c.task);
+    const BaselineRow* base = find_baseline(baseline, board.name, c.task);
+    const BudgetVerdict v = judge_task(c, *b, base != nullptr ? &base->counts : nullptr);
     ok = ok && v.ok();
     char base_max[32] = "-", base_mean[32] = "-", d_max[32] = "-", d_mean[32] = "-";
     if (base != nullptr) {
@@ -176,10 +242,9 @@ bool print_size(const Size& size, const std::vector<TaskInstructions>& counts,
       std::snprintf(d_mean, sizeof d_mean, "%+.2f", v.mean_change_pct);
     }
     std::printf("%-8s %5d %13.0f %13.0f %13.0f %9.1f %13s %8s %13s %8s  %s\n", c.task.c_str(), c.runs, c.mean_instr,
-                c.max_instr, b->budget_instr, v.margin_pct, base_max, d_max, base_mean, d_mean,
-                (verdict_text(v) + (over && budget_report_only ? " (over budget: reported only)" : "")).c_str());
+                c.max_instr, b->budget_instr, v.margin_pct, base_max, d_max, base_mean, d_mean, verdict_text(v).c_str());
   }
-  return ok;
+  return print_whole_frame(board, counts) && ok;
 }
 
 }  // namespace
@@ -191,24 +256,20 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
 
   const auto started = std::chrono::steady_clock::now();
   const int frames = args.get_int("--frames", kDefaultBudgetFramesPerSet);
-  const std::string budgets_path = args.get("--budgets", (std::string(budgets_dir) + "/instruction_budgets.csv").c_str());
   const std::string baseline_path =
       args.get("--baseline", (std::string(budgets_dir) + "/instruction_baseline.csv").c_str());
   const bool update = args.has("--update-baseline");
   const std::string valgrind = args.get("--valgrind", "/usr/bin/valgrind");
   const int jobs = args.get_int("--jobs", 1);
-  const bool budget_report_only = args.has("--budget-report-only");
 
   std::string error;
+  std::vector<const fw::BoardProfile*> boards;
+  if (!parse_profiles(args.get("--profile", kDefaultProfiles), &boards, &error)) return fail(error, 2);
   std::vector<InstructionBudget> budgets;
-  std::vector<int> widths, heights;
-  for (const Size& s : kSizes) {
-    widths.push_back(s.width_px);
-    heights.push_back(s.height_px);
+  for (const fw::BoardProfile* b : boards) {
+    const std::vector<InstructionBudget> rows = budgets_of_profile(*b);
+    budgets.insert(budgets.end(), rows.begin(), rows.end());
   }
-  if (!read_instruction_budgets(budgets_path, &budgets, &error) ||
-      !check_budgets_match_task_table(budgets, widths, heights, budgets_path, &error))
-    return fail(error, 2);
   std::vector<BaselineRow> baseline;
   if (!update) {
     if (!read_instruction_baseline(baseline_path, &baseline, &error))
@@ -230,22 +291,22 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
   const std::string work = keep.empty() ? temp.path() : keep;
   if (self.empty() || !temp.ok()) return fail("cannot find /proc/self/exe or create a folder in /tmp", 1);
 
-  std::printf("budget-check: %d frames per set (rendered approach + intruders, procedural textures) at each size, "
+  std::printf("budget-check: %d frames per set (rendered approach + intruders, procedural textures) for each board, "
               "under %s --tool=callgrind\n",
               frames, valgrind.c_str());
-  SizeRun runs[std::size(kSizes)];
-  for (std::size_t i = 0; i < std::size(kSizes); ++i) {
-    runs[i].size = kSizes[i];
-    runs[i].dir = work + "/" + size_name(kSizes[i]);
+  std::vector<SizeRun> runs(boards.size());
+  for (std::size_t i = 0; i < boards.size(); ++i) {
+    runs[i].board = boards[i];
+    runs[i].dir = work + "/" + boards[i]->name;
   }
   std::vector<TaskInstructions> all_counts;
   bool all_ok = true;
   // Start up to `jobs` sizes, then collect each in order.
   std::size_t next = 0;
-  for (std::size_t i = 0; i < std::size(runs); ++i) {
-    while (next < std::size(runs) && next < i + static_cast<std::size_t>(jobs)) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    while (next < runs.size() && next < i + static_cast<std::size_t>(jobs)) {
       if (!start_size(valgrind, self, frames, &runs[next], &error))
-        return fail(size_name(runs[next].size) + ": " + error, 1);
+        return fail(size_name(*runs[next].board) + ": " + error, 1);
       ++next;
     }
     const std::string how = wait_for(&runs[i].child);
@@ -255,14 +316,14 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
       if (read_text_file(runs[i].dir + "/valgrind.log", &log, &log_error) && log.size() > 3000)
         log = "..." + log.substr(log.size() - 3000);
       std::fprintf(stderr, "%s", log.c_str());
-      return fail(size_name(runs[i].size) + ": the workload under callgrind ended with " + how +
+      return fail(size_name(*runs[i].board) + ": the workload under callgrind ended with " + how +
                       " (valgrind's log above)",
                   1);
     }
     std::vector<CallgrindRun> task_runs;
     if (!read_callgrind_task_runs(runs[i].dir + "/callgrind.out", &task_runs, &error)) return fail(error, 1);
-    const std::vector<TaskInstructions> counts = summarise(runs[i].size, task_runs);
-    all_ok = print_size(runs[i].size, counts, budgets, baseline, budget_report_only) && all_ok;
+    const std::vector<TaskInstructions> counts = summarise(*runs[i].board, task_runs);
+    all_ok = print_size(*runs[i].board, counts, budgets, baseline) && all_ok;
     all_counts.insert(all_counts.end(), counts.begin(), counts.end());
   }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -270,8 +331,8 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
     if (!write_text_file(baseline_path, format_instruction_baseline(all_counts, frames), &error)) return fail(error, 1);
     std::printf("\nbaseline written: %s\n", baseline_path.c_str());
   }
-  std::printf("\nbudget-check: %s in %.0f s (budgets %s; baseline %s)\n", all_ok ? "PASS" : "FAIL", elapsed_s,
-              budgets_path.c_str(), update ? "rewritten" : baseline_path.c_str());
+  std::printf("\nbudget-check: %s in %.0f s (budgets: the boards' timetables, firmware/board_profiles.hpp; baseline %s)\n",
+              all_ok ? "PASS" : "FAIL", elapsed_s, update ? "rewritten" : baseline_path.c_str());
   return all_ok ? 0 : 1;
 }
 

@@ -104,6 +104,7 @@ bool run_set(const BudgetWorkloadSpec& spec, const std::string& set, const std::
   options.recording_dir = dir + "/" + set;
   options.out_dir = dir + "/out_" + set;
   options.frame_rate_hz = spec.frame_rate_hz;
+  options.board = spec.board;
   options.rate_from_timestamps = false;
   options.write_pictures = false;
   options.max_frames = -1;

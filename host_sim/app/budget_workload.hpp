@@ -7,11 +7,13 @@
 #pragma once
 #include <string>
 
+#include "firmware/board_profiles.hpp"
 #include "firmware/scheduler.hpp"
 
 namespace loom::host {
 
 struct BudgetWorkloadSpec {
+  fw::BoardId board = fw::BoardId::kPi4;  // whose timetable the app runs
   int width_px = 320;
   int height_px = 240;
   int frames_per_set = 30;

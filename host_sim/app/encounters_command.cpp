@@ -171,6 +171,13 @@ FlightOptions encounter_flight_options(const Encounter& e, DecisionPolicy policy
 
 namespace {
 
+// The plan row's budget of the board the flights run (AppConfig::board).
+std::int64_t plan_budget_us() {
+  const fw::BoardProfile& board = fw::board_profile(fw::AppConfig{}.board);
+  return fw::task_row(board.rows, board.row_count, fw::TaskId::kPlan).budget_us;
+}
+
+
 // Flies encounter `index` of (spec, seed) under every policy.
 EncounterRecord fly_encounter(const EncounterSpec& spec, std::uint32_t seed, int index, bool truth_tracks,
                               const std::string& textures_dir, bool keep_samples, bool keep_events) {
@@ -294,7 +301,7 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   const double pmax = plan_ms.empty() ? 0.0 : quantile_of(plan_ms, 1.0);
   std::printf("\nplan task (full decision, host timer): %ld runs, p50 %.3f ms, p99 %.3f ms, max %.3f ms, "
               "%ld overruns of its %lld us budget; tree nodes used at most %d of %d\n",
-              plan_runs, p50, p99, pmax, overruns, static_cast<long long>(fw::task_row(fw::TaskId::kPlan).budget_us),
+              plan_runs, p50, p99, pmax, overruns, static_cast<long long>(plan_budget_us()),
               max_nodes, node_capacity);
   std::printf("files: %s/encounters.csv, %s/encounter0_top.svg, %s/encounter0_side.svg\n", settings.out_dir.c_str(),
               settings.out_dir.c_str(), settings.out_dir.c_str());

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "firmware/task_table.hpp"
 #include "host_sim/scoring/csv_fields.hpp"
 
 namespace loom::host {
@@ -31,15 +30,17 @@ bool field_number(const std::string& text, const char* column, double min, doubl
   return true;
 }
 
+// Every board runs the same tasks (check_timetable: one row per TaskId), so
+// the first profile's names are all of them.
 bool known_task(const std::string& name) {
-  for (const fw::TaskRow& row : fw::kTaskTable)
-    if (name == row.name) return true;
+  const fw::BoardProfile& any = fw::kBoardProfiles[0];
+  for (std::size_t i = 0; i < any.row_count; ++i)
+    if (name == any.rows[i].name) return true;
   return false;
 }
 
 constexpr double kMaxSide_px = 1280;        // the frame-buffer capacity's width (README.md, recordings)
 constexpr double kMaxCount_instr = 1e15;    // far above any task's run: a typo, not a measurement
-constexpr double kMaxRate_instr_per_s = 1e12;
 constexpr double kMaxRuns = 1e7;
 
 }  // namespace
@@ -61,53 +62,51 @@ BudgetVerdict judge_task(const TaskInstructions& measured, const InstructionBudg
   return v;
 }
 
-bool read_instruction_budgets(const std::string& path, std::vector<InstructionBudget>* rows, std::string* error) {
-  std::vector<CsvRow> lines;
-  if (!read_csv_columns(path, {"width_px", "height_px", "task", "time_budget_us", "target_instr_per_s", "budget_instr"},
-                        true, &lines, error))
-    return false;
-  for (const auto& [line_no, f] : lines) {
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
+std::vector<InstructionBudget> budgets_of_profile(const fw::BoardProfile& board) {
+  std::vector<InstructionBudget> out;
+  if (!(board.instructions_per_s > 0)) return out;
+  for (std::size_t i = 0; i < board.row_count; ++i) {
     InstructionBudget b;
-    double w = 0, h = 0;
-    if (!field_number(f[0], "width_px", 16, kMaxSide_px, "px", where, &w, error) ||
-        !field_number(f[1], "height_px", 16, kMaxSide_px, "px", where, &h, error) ||
-        !field_number(f[3], "time_budget_us", 1, 1e9, "us", where, &b.time_budget_us, error) ||
-        !field_number(f[4], "target_instr_per_s", 1, kMaxRate_instr_per_s, "instructions/s", where,
-                      &b.target_instr_per_s, error) ||
-        !field_number(f[5], "budget_instr", 1, kMaxCount_instr, "instructions", where, &b.budget_instr, error))
-      return false;
-    b.width_px = static_cast<int>(w);
-    b.height_px = static_cast<int>(h);
-    b.task = f[2];
-    if (!known_task(b.task)) {
-      *error = where + "task '" + b.task + "' is not in firmware/task_table.hpp";
-      return false;
-    }
-    rows->push_back(b);
+    b.profile = board.name;
+    b.task = board.rows[i].name;
+    b.time_budget_us = static_cast<double>(board.rows[i].budget_us);
+    b.target_instr_per_s = board.instructions_per_s;
+    b.budget_instr = b.time_budget_us * 1e-6 * b.target_instr_per_s;
+    out.push_back(b);
   }
-  return true;
+  return out;
+}
+
+double frame_allowance_instr(const fw::BoardProfile& board) {
+  const fw::TimetableCheck c = fw::check_timetable(board.rows, board.row_count, board.camera_rate_hz);
+  return static_cast<double>(c.frame_allowance_us - fw::kSchedulerOverhead_us) * 1e-6 * board.instructions_per_s;
 }
 
 bool read_instruction_baseline(const std::string& path, std::vector<BaselineRow>* rows, std::string* error) {
   std::vector<CsvRow> lines;
-  if (!read_csv_columns(path, {"width_px", "height_px", "task", "frames_per_set", "runs", "mean_instr", "max_instr"},
+  if (!read_csv_columns(path,
+                        {"profile", "width_px", "height_px", "task", "frames_per_set", "runs", "mean_instr", "max_instr"},
                         true, &lines, error))
     return false;
   for (const auto& [line_no, f] : lines) {
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
     BaselineRow b;
     double w = 0, h = 0, frames = 0, runs = 0;
-    if (!field_number(f[0], "width_px", 16, kMaxSide_px, "px", where, &w, error) ||
-        !field_number(f[1], "height_px", 16, kMaxSide_px, "px", where, &h, error) ||
-        !field_number(f[3], "frames_per_set", 1, 100000, "frames", where, &frames, error) ||
-        !field_number(f[4], "runs", 0, kMaxRuns, "runs", where, &runs, error) ||
-        !field_number(f[5], "mean_instr", 0, kMaxCount_instr, "instructions", where, &b.counts.mean_instr, error) ||
-        !field_number(f[6], "max_instr", 0, kMaxCount_instr, "instructions", where, &b.counts.max_instr, error))
+    if (!field_number(f[1], "width_px", 16, kMaxSide_px, "px", where, &w, error) ||
+        !field_number(f[2], "height_px", 16, kMaxSide_px, "px", where, &h, error) ||
+        !field_number(f[4], "frames_per_set", 1, 100000, "frames", where, &frames, error) ||
+        !field_number(f[5], "runs", 0, kMaxRuns, "runs", where, &runs, error) ||
+        !field_number(f[6], "mean_instr", 0, kMaxCount_instr, "instructions", where, &b.counts.mean_instr, error) ||
+        !field_number(f[7], "max_instr", 0, kMaxCount_instr, "instructions", where, &b.counts.max_instr, error))
       return false;
+    b.counts.profile = f[0];
+    if (fw::find_board_profile(b.counts.profile.c_str()) == nullptr) {
+      *error = where + "profile '" + b.counts.profile + "' is not one of " + fw::kBoardProfileChoices;
+      return false;
+    }
     b.counts.width_px = static_cast<int>(w);
     b.counts.height_px = static_cast<int>(h);
-    b.counts.task = f[2];
+    b.counts.task = f[3];
     b.counts.runs = static_cast<int>(runs);
     b.frames_per_set = static_cast<int>(frames);
     if (!known_task(b.counts.task)) {
@@ -124,54 +123,28 @@ std::string format_instruction_baseline(const std::vector<TaskInstructions>& cou
       "# Instructions per task run measured by `loom_sim budget-check` under callgrind (x86-64 host build),\n"
       "# the reference for its 5 % gate. Rewrite with `loom_sim budget-check --update-baseline` after an\n"
       "# intended change (docs/timing-budget.md, \"Instruction budgets\").\n"
-      "width_px,height_px,task,frames_per_set,runs,mean_instr,max_instr\n";
+      "profile,width_px,height_px,task,frames_per_set,runs,mean_instr,max_instr\n";
   for (const TaskInstructions& c : counts) {
     char row[256];
-    std::snprintf(row, sizeof row, "%d,%d,%s,%d,%d,%.0f,%.0f\n", c.width_px, c.height_px, c.task.c_str(),
+    std::snprintf(row, sizeof row, "%s,%d,%d,%s,%d,%d,%.0f,%.0f\n", c.profile.c_str(), c.width_px, c.height_px,
+                  c.task.c_str(),
                   frames_per_set, c.runs, std::round(c.mean_instr), c.max_instr);
     text += row;
   }
   return text;
 }
 
-bool check_budgets_match_task_table(const std::vector<InstructionBudget>& rows, const std::vector<int>& widths_px,
-                                    const std::vector<int>& heights_px, const std::string& path, std::string* error) {
-  for (std::size_t s = 0; s < widths_px.size() && s < heights_px.size(); ++s) {
-    for (const fw::TaskRow& task : fw::kTaskTable) {
-      const InstructionBudget* b = find_budget(rows, widths_px[s], heights_px[s], task.name);
-      const std::string what = path + ": " + task.name + " at " + std::to_string(widths_px[s]) + "x" +
-                               std::to_string(heights_px[s]);
-      if (b == nullptr) {
-        *error = what + ": no row";
-        return false;
-      }
-      if (b->time_budget_us != static_cast<double>(task.budget_us)) {
-        *error = what + ": time_budget_us " + std::to_string(b->time_budget_us) +
-                 " us, firmware/task_table.hpp says " + std::to_string(task.budget_us) + " us";
-        return false;
-      }
-      const double expected_instr = b->time_budget_us * 1e-6 * b->target_instr_per_s;
-      if (std::fabs(b->budget_instr - expected_instr) > 0.5) {
-        *error = what + ": budget_instr " + std::to_string(b->budget_instr) + " is not time_budget_us x 1e-6 x " +
-                 "target_instr_per_s = " + std::to_string(expected_instr);
-        return false;
-      }
-    }
-  }
-  return true;
-}
-
-const InstructionBudget* find_budget(const std::vector<InstructionBudget>& rows, int width_px, int height_px,
+const InstructionBudget* find_budget(const std::vector<InstructionBudget>& rows, const std::string& profile,
                                      const std::string& task) {
   for (const InstructionBudget& b : rows)
-    if (b.width_px == width_px && b.height_px == height_px && b.task == task) return &b;
+    if (b.profile == profile && b.task == task) return &b;
   return nullptr;
 }
 
-const BaselineRow* find_baseline(const std::vector<BaselineRow>& rows, int width_px, int height_px,
+const BaselineRow* find_baseline(const std::vector<BaselineRow>& rows, const std::string& profile,
                                  const std::string& task) {
   for (const BaselineRow& b : rows)
-    if (b.counts.width_px == width_px && b.counts.height_px == height_px && b.counts.task == task) return &b;
+    if (b.counts.profile == profile && b.counts.task == task) return &b;
   return nullptr;
 }
 

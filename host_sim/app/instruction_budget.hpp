@@ -1,12 +1,15 @@
-// `loom_sim budget-check`'s figures and its verdict: per task and image
-// size, the instructions of one run (mean and max over the runs, counted
-// under callgrind), the instruction budget (the task's time budget in
-// firmware/task_table.hpp x the target's instructions per second) and the
-// committed baseline (docs/timing-budget.md, "Instruction budgets").
+// `loom_sim budget-check`'s figures and its verdict: per board profile and
+// task, the instructions of one run (mean and max over the runs, counted
+// under callgrind), the instruction budget (the task's time budget in the
+// board's timetable, firmware/board_profiles.hpp, x the board's instructions
+// per second) and the committed baseline (docs/timing-budget.md,
+// "Instruction budgets").
 // Host tool: std::string and std::vector.
 #pragma once
 #include <string>
 #include <vector>
+
+#include "firmware/board_profiles.hpp"
 
 namespace loom::host {
 
@@ -19,8 +22,9 @@ inline constexpr double kBaselineTolerance_pct = 5.0;
 // (a PGM header, a buffered write) may differ with the file system state.
 inline constexpr double kBaselineNoiseFloor_instr = 20000.0;
 
-// One task's counted runs at one image size.
+// One task's counted runs under one board profile (at its camera size).
 struct TaskInstructions {
+  std::string profile;  // BoardProfile::name
   int width_px = 0;
   int height_px = 0;
   std::string task;
@@ -29,15 +33,22 @@ struct TaskInstructions {
   double max_instr = 0;   // the longest run
 };
 
-// One row of host_sim/budgets/instruction_budgets.csv.
+// One task's instruction budget on one board.
 struct InstructionBudget {
-  int width_px = 0;
-  int height_px = 0;
+  std::string profile;
   std::string task;
-  double time_budget_us = 0;      // firmware/task_table.hpp, budget_us
-  double target_instr_per_s = 0;  // the target's sustained instructions per second
+  double time_budget_us = 0;      // the board's timetable, budget_us
+  double target_instr_per_s = 0;  // BoardProfile::instructions_per_s
   double budget_instr = 0;        // time_budget_us x 1e-6 x target_instr_per_s
 };
+
+// Every row of the board's timetable as an instruction budget; empty for a
+// profile that is not an instruction target (instructions_per_s 0).
+std::vector<InstructionBudget> budgets_of_profile(const fw::BoardProfile& board);
+// The most instructions one frame may take on the board: its allowance
+// (the camera period less the margin and the scheduler's overhead,
+// firmware/task_table.hpp) x its instructions per second.
+double frame_allowance_instr(const fw::BoardProfile& board);
 
 // One row of host_sim/budgets/instruction_baseline.csv: a TaskInstructions
 // measured on the reference build, with the frames per set it was measured on.
@@ -65,23 +76,17 @@ BudgetVerdict judge_task(const TaskInstructions& measured, const InstructionBudg
                          const TaskInstructions* baseline, double tolerance_pct = kBaselineTolerance_pct,
                          double noise_floor_instr = kBaselineNoiseFloor_instr);
 
-// Readers: false with the file, the line and what is wrong (a missing
-// column, a value outside its range in the column's units).
-bool read_instruction_budgets(const std::string& path, std::vector<InstructionBudget>* rows, std::string* error);
+// Reader: false with the file, the line and what is wrong (a missing
+// column, a value outside its range in the column's units, an unknown
+// profile or task).
 bool read_instruction_baseline(const std::string& path, std::vector<BaselineRow>* rows, std::string* error);
 // The baseline file's text for these counts (header and comment included).
 std::string format_instruction_baseline(const std::vector<TaskInstructions>& counts, int frames_per_set);
 
-// Every task of firmware/task_table.hpp has a row at each size, with its
-// time_budget_us as in the table and budget_instr = time x rate (to the
-// instruction); false naming the first row that is missing or stale.
-bool check_budgets_match_task_table(const std::vector<InstructionBudget>& rows, const std::vector<int>& widths_px,
-                                    const std::vector<int>& heights_px, const std::string& path, std::string* error);
-
-// The row for (w, h, task), null when there is none.
-const InstructionBudget* find_budget(const std::vector<InstructionBudget>& rows, int width_px, int height_px,
+// The row for (profile, task), null when there is none.
+const InstructionBudget* find_budget(const std::vector<InstructionBudget>& rows, const std::string& profile,
                                      const std::string& task);
-const BaselineRow* find_baseline(const std::vector<BaselineRow>& rows, int width_px, int height_px,
+const BaselineRow* find_baseline(const std::vector<BaselineRow>& rows, const std::string& profile,
                                  const std::string& task);
 
 }  // namespace loom::host

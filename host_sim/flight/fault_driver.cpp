@@ -64,8 +64,10 @@ void FlightFaultDriver::before_tick(double t_s, std::int64_t t_us, fw::Detection
 void FlightFaultDriver::enter() {
   if (!overrun_active_ || overrun_added_) return;
   overrun_added_ = true;
-  timer_.offset_us += static_cast<std::int64_t>(kInjectedOverrunFactor *
-                                                static_cast<double>(fw::task_row(fw::TaskId::kDetect).budget_us));
+  // The flights run the app's default board (AppConfig::board).
+  const fw::BoardProfile& board = fw::board_profile(fw::AppConfig{}.board);
+  const fw::TaskRow& detect = fw::task_row(board.rows, board.row_count, fw::TaskId::kDetect);
+  timer_.offset_us += static_cast<std::int64_t>(kInjectedOverrunFactor * static_cast<double>(detect.budget_us));
 }
 
 VehicleState FlightFaultDriver::reported_state(const VehicleState& truth) const {

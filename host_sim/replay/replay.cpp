@@ -51,6 +51,7 @@ class ReportingCamera final : public hal::Camera {
 
 fw::AppConfig replay_app_config(const ReplayOptions& options, const hal::sim::RecordedCamera& camera) {
   fw::AppConfig config;
+  config.board = options.board;
   config.width_px = camera.width_px();
   config.height_px = camera.height_px();
   config.detector = options.detector;

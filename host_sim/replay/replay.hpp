@@ -16,6 +16,9 @@
 namespace loom::host {
 
 struct ReplayOptions {
+  // Whose timetable the app runs (firmware/board_profiles.hpp); the
+  // development host's by default, a board's to replay as that board would.
+  fw::BoardId board = fw::BoardId::kWorkstation;
   std::string recording_dir;
   std::string out_dir;
   // For recordings without timestamps.txt: frame_N at (N - N_first) / rate.

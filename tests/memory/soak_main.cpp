@@ -16,7 +16,9 @@
 // an 8 s loop keep the plan task planning, committing and reacting; the
 // motion and track tasks run on every frame. docs/timing-budget.md, "Soak".
 //
-//   loom_soak [--minutes M] [--width W --height H] [--data DIR]
+//   loom_soak [--minutes M] [--width W --height H] [--board NAME] [--data DIR]
+// --board: whose timetable (firmware/board_profiles.hpp; default pi4, the
+// board of the default 320x240 camera).
 // Exit status 0 when every check holds, 1 when one fails, 2 on a bad
 // option, 77 (skipped) in a sanitizer build, where heap calls cannot be counted.
 #include <cinttypes>
@@ -46,6 +48,7 @@ constexpr OptionSpec kSoakOptions[] = {
     int_option("--minutes", 1, 600, "min", "simulated flight time"),
     int_option("--width", 64, 1920, "px", "frame width"),
     int_option("--height", 48, 1080, "px", "frame height"),
+    text_option("--board", "the board profile whose timetable runs (firmware/board_profiles.hpp)"),
     text_option("--data", "the shared data folder (its textures/); procedural textures without it"),
 };
 
@@ -76,6 +79,11 @@ int main(int argc, char** argv) {
   const int minutes = args.get_int("--minutes", 60);
   const int w = args.get_int("--width", 320), h = args.get_int("--height", 240);
   const std::string data_dir = args.get("--data", LOOM_DATA_DIR);
+  const loom::fw::BoardProfile* board = loom::fw::find_board_profile(args.get("--board", "pi4").c_str());
+  if (board == nullptr) {
+    std::fprintf(stderr, "loom_soak: --board takes one of %s\n", loom::fw::kBoardProfileChoices);
+    return 2;
+  }
 
   loom::host::ApproachSpec spec;
   loom::test::MemoryCamera camera(w, h, spec.fps);
@@ -99,6 +107,7 @@ int main(int argc, char** argv) {
   loom::test::LoopingIntruder intruders;
   auto app = std::make_unique<loom::fw::DetectionApp>(schedule_clock, task_timer);
   loom::fw::AppConfig config;
+  config.board = board->id;
   config.width_px = w;
   config.height_px = h;
   config.camera_rate_hz = spec.fps;

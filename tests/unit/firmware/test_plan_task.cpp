@@ -108,15 +108,19 @@ TEST_CASE("plan task: the execution loop is carved at init, runs every third fra
   CHECK(app.pools().refused_total() == 0);
 }
 
-TEST_CASE("plan task: TreeExpand's budget is the plan row's budget in edge simulations") {
+TEST_CASE("plan task: TreeExpand's budget is the board's plan row's budget in edge simulations") {
+  using loom::fw::BoardId;
+  using loom::fw::board_profile;
   loom::fw::PlanningConfig p;
-  p.edge_cost_us = 40.0f;
   p.tree_budget_fraction = 0.8f;
   p.execution.max_plan_attempts_per_step = 2;
-  // 10000 us * 0.8 / (2 * 40 us) = 100 edges per plan.
-  CHECK(loom::fw::DetectionApp::plan_edge_budget(p) == 100);
+  // The board's own edge cost: workstation 10000 us * 0.8 / (2 * 40 us) =
+  // 100 edges; Pi 4 6000 us * 0.8 / (2 * 20 us) = 120.
+  CHECK(loom::fw::DetectionApp::plan_edge_budget(p, board_profile(BoardId::kWorkstation)) == 100);
+  CHECK(loom::fw::DetectionApp::plan_edge_budget(p, board_profile(BoardId::kPi4)) == 120);
+  // A configured cost overrides the board's.
   p.edge_cost_us = 80.0f;
-  CHECK(loom::fw::DetectionApp::plan_edge_budget(p) == 50);
+  CHECK(loom::fw::DetectionApp::plan_edge_budget(p, board_profile(BoardId::kWorkstation)) == 50);
 
   // The host's cost of one edge on the encounter-like problem (printed for
   // docs/timing-budget.md; not asserted, the host is shared).

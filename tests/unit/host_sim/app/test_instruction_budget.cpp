@@ -21,6 +21,7 @@ namespace {
 
 TaskInstructions counts(double mean, double max, int runs = 48) {
   TaskInstructions t;
+  t.profile = "pi4";
   t.width_px = 320;
   t.height_px = 240;
   t.task = "detect";
@@ -32,8 +33,7 @@ TaskInstructions counts(double mean, double max, int runs = 48) {
 
 InstructionBudget budget(double instr) {
   InstructionBudget b;
-  b.width_px = 320;
-  b.height_px = 240;
+  b.profile = "pi4";
   b.task = "detect";
   b.time_budget_us = 30000;
   b.target_instr_per_s = instr / 0.03;
@@ -97,30 +97,23 @@ TEST_CASE("budget-check verdict: changes under the noise floor pass, other run c
   CHECK_FALSE(loom::host::judge_task(counts(0, 0, 0), b, nullptr).ok());
 }
 
-TEST_CASE("budget-check files: the committed budgets match the task table; bad rows are named with their line") {
-  std::vector<InstructionBudget> rows;
-  std::string error;
-  REQUIRE(loom::host::read_instruction_budgets(LOOM_SOURCE_DIR "/host_sim/budgets/instruction_budgets.csv", &rows,
-                                               &error));
-  CHECK(loom::host::check_budgets_match_task_table(rows, {320, 640}, {240, 480}, "budgets", &error));
-  CHECK(rows.size() == 2 * loom::fw::kTaskCount);
-
-  const std::string header = "width_px,height_px,task,time_budget_us,target_instr_per_s,budget_instr\n";
-  rows.clear();
-  std::string path = write_temp(header + "320,240,detect,30000,1500000000,-4\n");
-  CHECK_FALSE(loom::host::read_instruction_budgets(path, &rows, &error));
-  CHECK(error.find(":2: budget_instr '-4'") != std::string::npos);
-  std::remove(path.c_str());
-  path = write_temp(header + "320,240,detekt,30000,1500000000,45000000\n");
-  CHECK_FALSE(loom::host::read_instruction_budgets(path, &rows, &error));
-  CHECK(error.find("task 'detekt' is not in firmware/task_table.hpp") != std::string::npos);
-  std::remove(path.c_str());
-  // A stale time budget (the task table says 30000 us).
-  rows.clear();
-  path = write_temp(header + "320,240,detect,25000,1500000000,37500000\n");
-  REQUIRE(loom::host::read_instruction_budgets(path, &rows, &error));
-  CHECK_FALSE(loom::host::check_budgets_match_task_table(rows, {320}, {240}, path, &error));
-  std::remove(path.c_str());
+TEST_CASE("budget-check budgets: each row of a board's timetable at its instructions per second; the frame's allowance") {
+  const loom::fw::BoardProfile& pi4 = loom::fw::board_profile(loom::fw::BoardId::kPi4);
+  const std::vector<InstructionBudget> rows = loom::host::budgets_of_profile(pi4);
+  REQUIRE(rows.size() == pi4.row_count);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    CHECK(rows[i].profile == "pi4");
+    CHECK(rows[i].task == pi4.rows[i].name);
+    CHECK(rows[i].budget_instr == doctest::Approx(pi4.rows[i].budget_us * 1e-6 * pi4.instructions_per_s));
+  }
+  const InstructionBudget* detect = loom::host::find_budget(rows, "pi4", "detect");
+  REQUIRE(detect != nullptr);
+  CHECK(detect->budget_instr == doctest::Approx(20000 * 1e-6 * 1.5e9));
+  CHECK(loom::host::find_budget(rows, "pi5", "detect") == nullptr);
+  // A 30 Hz frame less 10 % and the scheduler's 100 us, at 1.5e9 instructions/s.
+  CHECK(loom::host::frame_allowance_instr(pi4) == doctest::Approx((30000 - 100) * 1e-6 * 1.5e9).epsilon(1e-4));
+  // The workstation is no instruction target.
+  CHECK(loom::host::budgets_of_profile(loom::fw::board_profile(loom::fw::BoardId::kWorkstation)).empty());
 }
 
 TEST_CASE("budget-check baseline: written and read back the same; the callgrind dump's summary and task") {
@@ -137,6 +130,17 @@ TEST_CASE("budget-check baseline: written and read back the same; the callgrind 
   CHECK(read[1].counts.task == "log");
   CHECK(read[1].counts.runs == 16);
   CHECK(read[1].frames_per_set == 24);
+  CHECK(read[1].counts.profile == "pi4");
+  // An unknown board or task is refused with its line.
+  const std::string header = "profile,width_px,height_px,task,frames_per_set,runs,mean_instr,max_instr\n";
+  std::string bad = write_temp(header + "pi9,320,240,detect,12,24,1,2\n");
+  CHECK_FALSE(loom::host::read_instruction_baseline(bad, &read, &error));
+  CHECK(error.find(":2: profile 'pi9'") != std::string::npos);
+  std::remove(bad.c_str());
+  bad = write_temp(header + "pi4,320,240,detekt,12,24,1,2\n");
+  CHECK_FALSE(loom::host::read_instruction_baseline(bad, &read, &error));
+  CHECK(error.find("task 'detekt'") != std::string::npos);
+  std::remove(bad.c_str());
 
   std::string task;
   std::uint64_t instructions = 0;
