@@ -153,6 +153,12 @@ void DetectionApp::navigate(double now, bool stale, FaultReaction reaction, cons
   const ExpansionResult& frontal = detector_.last();
   if (frontal.obstacle && frontal.ttc_s > 0.0 && std::isfinite(frontal.ttc_s))
     d.frontal_ttc_s = static_cast<float>(frontal.ttc_s);
+  if (d.planner != nullptr && plan_.loop() != nullptr) {
+    const Span<const PredictedObstacle> checked = plan_.loop()->checked_obstacles();
+    const int k = d.planner->prediction.obstacle_index;
+    d.planner_threat_still = d.planner->prediction.collision && k >= 0 &&
+                             static_cast<std::size_t>(k) < checked.size() && is_still(checked[std::size_t(k)]);
+  }
   last_decision_ = decide(d, branches);
   ++counters_.decisions[static_cast<std::size_t>(last_decision_.source)];
   // The planner flies: the navigator's sidestep and return are stale.

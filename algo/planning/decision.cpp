@@ -86,7 +86,12 @@ Decision decide(const DecisionInput& in, const DecisionBranches& branches) {
   }
   Candidate candidates[3];
   int n = 0;
-  if (in.planner != nullptr) {
+  // A still obstacle the free zone is already avoiding is left to it: the
+  // planner's branches compete for moving threats (seed 001 III.3 is made
+  // for those), not for the frontal obstacle seed 000 flies round itself.
+  const bool free_zone_flying =
+      branches.free_zone && in.navigator != nullptr && is_free_zone_phase(in.navigator->phase);
+  if (in.planner != nullptr && !(free_zone_flying && in.planner_threat_still)) {
     const CollisionPrediction& p = in.planner->prediction;
     if (branches.reactive && in.planner->command == ExecutionCommand::kReactiveHold)
       candidates[n++] = Candidate{DecisionSource::kReactive, p.collision ? p.time_s : 0.0f};

@@ -68,6 +68,10 @@ struct DecisionInput {
   const ExecutionOutput* planner = nullptr;  // null: the planner does not run
   const NavigatorOutput* navigator = nullptr;  // required
   float frontal_ttc_s = -1.0f;  // the detector's TTC when it flags an obstacle this tick, else < 0
+  // The planner's predicted collision is with a still obstacle (is_still,
+  // predicted_obstacle.hpp): the frontal detector's, which the free-zone
+  // maneuver (seed 000, Algorithms 3-4) is made for.
+  bool planner_threat_still = false;
 };
 
 struct Decision {

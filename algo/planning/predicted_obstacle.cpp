@@ -199,12 +199,15 @@ int select_nearest_obstacles(Span<const PredictedObstacle> in, const NedPoint& p
   return dropped;
 }
 
+bool is_still(const PredictedObstacle& o) {
+  return o.velocity.vx_mps == 0.0f && o.velocity.vy_mps == 0.0f && o.velocity.vz_mps == 0.0f &&
+         o.velocity_std_mps == 0.0f && o.accel_psd_m2_per_s3 == 0.0f;
+}
+
 int relieve_zones_holding(const NedPoint& position, const SafetyConfig& safety, ObstacleSet& obstacles) {
   int relieved = 0;
   for (PredictedObstacle& o : obstacles) {
-    const bool still = o.velocity.vx_mps == 0.0f && o.velocity.vy_mps == 0.0f && o.velocity.vz_mps == 0.0f &&
-                       o.velocity_std_mps == 0.0f && o.accel_psd_m2_per_s3 == 0.0f;
-    if (!still) continue;
+    if (!is_still(o)) continue;
     const float fixed_m = safety.vehicle_radius_m + safety.margin_m;
     const NedPoint r{position.x_m - o.position.x_m, position.y_m - o.position.y_m, position.z_m - o.position.z_m};
     bool holding = false;

@@ -133,8 +133,11 @@ using ObstacleSet = FixedVector<PredictedObstacle, cap::kMaxPlanningObstacles>;
 // dropped (the caller counts them).
 int select_nearest_obstacles(Span<const PredictedObstacle> in, const NedPoint& position, ObstacleSet& out);
 
-// A still obstacle (no velocity, no velocity or acceleration uncertainty)
-// whose safety zone already holds the vehicle: its zone, R0 = r_v + margin
+// No velocity, no velocity or acceleration uncertainty: a still obstacle
+// (the frontal detector's, or a remembered one: planning_obstacles.hpp).
+bool is_still(const PredictedObstacle& o);
+
+// A still obstacle whose safety zone already holds the vehicle: its zone, R0 = r_v + margin
 // + r_o + k sigma0, is larger than the distance d to its centre. That is
 // no collision (the vehicle flies; the zone is the margins and the
 // obstacle's position uncertainty, a frontal detection's range error among

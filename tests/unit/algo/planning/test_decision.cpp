@@ -176,3 +176,27 @@ TEST_CASE("planning:decision the soonest threat orders the reactive action, the 
   in.frontal_ttc_s = -1.0f;
   CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kReplannedPath);
 }
+
+TEST_CASE("planning:decision a still threat the free zone is avoiding is left to it; a moving one is not") {
+  const NavigatorOutput avoiding = navigator(NavPhase::kAvoiding, 2.0f);
+  ExecutionOutput react = planner(ExecutionCommand::kReactiveHold, 0.0f, -0.7f);
+  react.prediction.collision = true;
+  react.prediction.time_s = 0.5f;  // sooner than the frontal TTC
+  DecisionInput in;
+  in.planner = &react;
+  in.navigator = &avoiding;
+  in.frontal_ttc_s = 1.2f;
+  // A moving threat: the soonest wins.
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kReactive);
+  // The same threat still (the frontal obstacle in the planner's world): the free zone flies.
+  in.planner_threat_still = true;
+  const Decision d = decide(in, branches_for(DecisionPolicy::kFull));
+  CHECK(d.source == DecisionSource::kFreeZone);
+  CHECK(d.velocity.vx_mps == 2.0f);
+  // Without the free-zone branch (reactive only) or before the navigator
+  // avoids, the planner still acts on a still threat.
+  CHECK(decide(in, branches_for(DecisionPolicy::kReactiveOnly)).source == DecisionSource::kReactive);
+  const NavigatorOutput mission = navigator(NavPhase::kFollowPath, 2.0f);
+  in.navigator = &mission;
+  CHECK(decide(in, branches_for(DecisionPolicy::kFull)).source == DecisionSource::kReactive);
+}
