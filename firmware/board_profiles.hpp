@@ -9,10 +9,9 @@
 // cannot both run on every frame of a 30 Hz camera (detect and motion are
 // each about 20 ms of the A72's time), so each runs at 15 Hz and they take
 // turns (phases 0 and 1). 15 Hz per method is the rate every closed-loop
-// simulation flies (host_sim/scenarios: 15 Hz cameras), so what was
-// measured there is what the board runs. A Pi 5 has the time for both on
-// every frame. The workstation profile is the development host's, on which
-// the host simulations and replays run every task on every frame.
+// simulation flies (host_sim/scenarios: 15 Hz cameras, the workstation's
+// table), so what was measured there is what the board runs. A Pi 5 has the
+// time for both on every frame.
 #pragma once
 #include <cstddef>
 #include <cstring>
@@ -48,21 +47,25 @@ struct BoardProfile {
 };
 
 // clang-format off
-// The development host: every task on every frame; budgets are the host's
-// measured times with room (docs/timing-budget.md, "The budgets and why").
+// The development host, where the host simulations (15 Hz cameras), the
+// replays and loom_flight's end-to-end tests run: every task on every frame
+// at 15 Hz; budgets with the room a loaded shared host needs (detect's is
+// what the fault monitor's overrun symptom is measured against in those
+// tests). Not an instruction target: at 30 Hz it does not fit, and start-up
+// says so instead of refusing (DetectionApp::init).
 inline constexpr TaskRow kWorkstationTable[] = {
   // task              name       frames_per_run  phase  budget_us  priority
   {TaskId::kCapture,   "capture", 1,              0,      1000,     0},  // read one frame into a pool slot
-  {TaskId::kDetect,    "detect",  1,              0,      7000,     1},  // describe, match, measure
-  {TaskId::kMotion,    "motion",  1,              0,      9000,     2},  // corners, LK, homography, B image, clusters
+  {TaskId::kDetect,    "detect",  1,              0,     30000,     1},  // describe, match, measure
+  {TaskId::kMotion,    "motion",  1,              0,     12000,     2},  // corners, LK, homography, B image, clusters
   {TaskId::kTrack,     "track",   1,              0,      1000,     3},  // Kalman tracks, association, the obstacle list
-  // plan: 10 Hz at 30 Hz (5 Hz in the 15 Hz closed loop), the execution
-  // loop's own tick (ExecutionConfig::command_latency_s, set at init to the
-  // plan period). The planner is anytime: its TreeExpand budget is this
-  // budget in edge simulations (BoardProfile::plan_edge_cost_us).
+  // plan: 5 Hz at 15 Hz (10 Hz at 30 Hz), the execution loop's own tick
+  // (ExecutionConfig::command_latency_s, set at init to the plan period).
+  // The planner is anytime: its TreeExpand budget is this budget in edge
+  // simulations (BoardProfile::plan_edge_cost_us).
   {TaskId::kPlan,      "plan",    3,              0,     10000,     4},
   {TaskId::kDecide,    "decide",  1,              0,       500,     5},  // one command or velocity setpoint
-  {TaskId::kLog,       "log",     1,              0,      1400,     6},  // host sinks write CSV rows and pictures
+  {TaskId::kLog,       "log",     1,              0,      4000,     6},  // host sinks write CSV rows and pictures
 };
 
 // Raspberry Pi 4 at 320x240 and 30 Hz: detect and motion at 15 Hz, taking turns.
@@ -103,7 +106,7 @@ inline constexpr TaskRow kJetsonOrinNanoTable[] = {
 
 inline constexpr BoardProfile kBoardProfiles[] = {
   {BoardId::kWorkstation, "workstation", "the x86-64 development host (host simulations and replays)",
-   640, 480, 30.0, 0.0, "not an instruction target: its budgets are its own measured times",
+   320, 240, 15.0, 0.0, "not an instruction target: its budgets are its own measured times",
    40.0f, kWorkstationTable, std::size(kWorkstationTable)},
   {BoardId::kPi4, "pi4", "Raspberry Pi 4 (Cortex-A72, 1.5 GHz)",
    320, 240, 30.0, 1.5e9, "1.5 GHz x 1.0 instructions per clock (assumed; the A72 decodes at most 3)",

@@ -134,8 +134,14 @@ bool DetectionApp::init(const AppConfig& config, hal::Camera* camera, hal::Autop
   // checked again at the camera rate configured: the compile-time check
   // holds at the profile's own rate only.
   const BoardProfile& b = board();
-  const TimetableCheck timetable = check_timetable(b.rows, b.row_count, config_.camera_rate_hz);
-  if (!timetable.ok()) return fail(to_string(timetable.error));
+  // A board's table that does not fit the camera is refused. Kept and
+  // reported instead (timetable()): the development host's (not a flight
+  // target, BoardProfile::instructions_per_s 0) and a host replay that lets
+  // every task run each tick (tick_budget_us > 0: not bound to the period).
+  timetable_ = check_timetable(b.rows, b.row_count, config_.camera_rate_hz);
+  const bool not_binding = config_.tick_budget_us > 0 || !(b.instructions_per_s > 0);
+  if (!timetable_.ok() && !(not_binding && timetable_.error == TimetableError::kOverPeriod))
+    return fail(to_string(timetable_.error));
   const double period_us = 1e6 / config_.camera_rate_hz;
   Task table[kTaskIdCount];
   for (std::size_t i = 0; i < b.row_count; ++i) {

@@ -169,6 +169,11 @@ class DetectionApp {
   // The board this app runs the timetable of (AppConfig::board), and its row of a task.
   const BoardProfile& board() const { return board_profile(config_.board); }
   const TaskRow& task_row(TaskId id) const { return fw::task_row(board().rows, board().row_count, id); }
+  // The board's timetable against the configured camera rate, as init()
+  // found it: not ok (kOverPeriod) only for the workstation's table or in a
+  // host replay whose ticks are not bound to the camera period
+  // (AppConfig::tick_budget_us > 0); a board's is refused.
+  const TimetableCheck& timetable() const { return timetable_; }
   void print_memory_map(std::FILE* out) const { pools_->print_memory_map(out); }
   const Scheduler& scheduler() const { return scheduler_; }
   // Host tools: see each task run (Scheduler::set_task_observer).
@@ -254,6 +259,7 @@ class DetectionApp {
   bool handover_sent_ = false;         // kHandOver sent in this hand-over episode
   bool handover_due_ = false;          // ... due in it (asked for until a driver takes it)
   std::size_t detect_row_ = 0;         // the scheduler's row of detect
+  TimetableCheck timetable_{};
   hal::VelocitySetpoint last_setpoint_{};
   std::uint8_t* held_slots_[cap::kFramePoolSlots] = {};
   int held_slot_count_ = 0;

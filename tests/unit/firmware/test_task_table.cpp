@@ -254,4 +254,12 @@ TEST_CASE("app on the Pi 4's timetable: detect on even frames, motion on odd one
   config.camera_rate_hz = 60.0;
   CHECK_FALSE(refused->init(config, &fast, &autopilot, &sink));
   CHECK(std::string(refused->error()).find("camera period") != std::string::npos);
+  // The development host's table at 30 Hz (written for its 15 Hz
+  // simulations) is not a flight target: kept, and reported as not fitting.
+  auto host = std::make_unique<loom::fw::DetectionApp>(clock, clock);
+  config.board = loom::fw::BoardId::kWorkstation;
+  config.camera_rate_hz = 30.0;
+  REQUIRE_MESSAGE(host->init(config, &fast, &autopilot, &sink), host->error());
+  CHECK(host->timetable().error == TimetableError::kOverPeriod);
+  CHECK(host->timetable().worst_frame_us > host->timetable().frame_allowance_us);
 }
