@@ -94,6 +94,16 @@ std::vector<std::string> CliArgs::get_all(const char* name) const {
   return values;
 }
 
+std::vector<std::string> CliArgs::given_options() const {
+  std::vector<std::string> given;
+  for (int i = first_; i < argc_; ++i) {
+    if (!is_option(argv_[i])) continue;
+    given.emplace_back(argv_[i]);
+    if (i + 1 < argc_ && !is_option(argv_[i + 1])) given.back() += std::string(" ") + argv_[++i];
+  }
+  return given;
+}
+
 double CliArgs::get_double(const char* name, double fallback) const {
   const std::string s = get(name, "");
   double v = 0.0;

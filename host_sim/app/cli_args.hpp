@@ -80,6 +80,12 @@ class CliArgs {
   int get_int(const char* name, int fallback) const;
   // Every value of a repeatable option, in command-line order.
   std::vector<std::string> get_all(const char* name) const;
+  // The options given, "--name" or "--name value", in command-line order
+  // (after a successful check(): a value never starts with "--").
+  std::vector<std::string> given_options() const;
+  // Every token after the command, as given (for a command with operands:
+  // merge's shard folders).
+  std::vector<std::string> words() const { return std::vector<std::string>(argv_ + first_, argv_ + argc_); }
   // "" when every argument is a declared option with a valid value, else
   // the first problem in the user's terms.
   std::string check(std::initializer_list<OptionTable> tables) const;
