@@ -5,26 +5,24 @@
 #include <cstdio>
 #include <vector>
 
+#include "host_sim/app/campaign_report.hpp"
 #include "host_sim/app/fly_command.hpp"
+#include "host_sim/app/shard_run.hpp"
 #include "host_sim/flight/campaign.hpp"
 #include "host_sim/flight/flight.hpp"
 #include "host_sim/flight/flight_plot.hpp"
 #include "host_sim/replay/output_files.hpp"
 #include "host_sim/replay/progress_meter.hpp"
-#include "host_sim/scoring/quantile.hpp"
 
 namespace loom::host {
 namespace {
 
 struct FlightRecord {
+  int flight = 0;  // its index in the campaign: its seed and its world
   bool ok = false;
   std::string error;
   Scenario scenario;
   FlightResult result;
-};
-
-struct ClassTally {
-  int situated = 0, detected = 0;
 };
 
 struct CampaignSettings {
@@ -33,6 +31,7 @@ struct CampaignSettings {
   std::string out_dir;
   int jobs = 1;
   double fps_hz = kCampaignCameraRate_hz;
+  ShardSpec shard;  // the flights this run flies (docs/closed-loop.md, "Sharding and merging")
 };
 
 // The options of `loom_sim campaign` (README.md's command list).
@@ -48,7 +47,8 @@ constexpr OptionSpec kCampaignOptions[] = {
     flag_option("--no-vehicle-state", "the frontal detector ignores the vehicle state (its image-only rules)"),
     // It prints one scenario and flies nothing: the flights' options would be ignored.
     conflicting(int_option("--print-flight", 0, 99999, "", "index of the flight whose scenario is printed"),
-                "--flights --out --jobs --policy --data"),
+                "--flights --out --jobs --policy --data --shard"),
+    kShardOption,
 };
 
 // 0 when the command line can run, else its status (the reason on stderr).
@@ -65,7 +65,7 @@ int read_settings(const CliArgs& args, CampaignSettings* settings) {
   DecisionPolicy parsed{};
   if (!parse_decision_policy(args.get("--policy", "free_zone_only").c_str(), &parsed))
     return command_error("campaign", "--policy takes straight, reactive_only, free_zone_only or full", 2);
-  return 0;
+  return start_shard_run(args, "campaign", settings->out_dir, &settings->shard);
 }
 
 FlightOptions campaign_flight_options(const CliArgs& args, const std::string& default_data_dir) {
@@ -81,11 +81,16 @@ FlightOptions campaign_flight_options(const CliArgs& args, const std::string& de
   return options;
 }
 
-// Flies every flight, `jobs` at a time; answers the wall time taken.
+// Flies the flights of this run's shard (all without --shard), `jobs` at a
+// time, in flight order; answers the wall time taken.
 double fly_all(const CampaignSettings& settings, const FlightOptions& options, std::vector<FlightRecord>* records) {
-  ProgressMeter progress("campaign", "flights", settings.flights);
-  return run_jobs(settings.flights, settings.jobs, [&](int i) {
-    FlightRecord& rec = (*records)[std::size_t(i)];
+  records->assign(std::size_t(settings.shard.owned_of(settings.flights)), FlightRecord{});
+  ProgressMeter progress("campaign", "flights", long(records->size()));
+  return run_jobs(int(records->size()), settings.jobs, [&](int k) {
+    FlightRecord& rec = (*records)[std::size_t(k)];
+    // The k-th flight of shard K/N; its seed and world come from its index alone.
+    const int i = settings.shard.index - 1 + k * settings.shard.count;
+    rec.flight = i;
     const std::string text = campaign_flight_text(i, settings.seed, settings.fps_hz);
     if (!parse_scenario(text, settings.seed + std::uint32_t(i), &rec.scenario, &rec.error)) return;
     FlightOptions flight = options;
@@ -93,41 +98,6 @@ double fly_all(const CampaignSettings& settings, const FlightOptions& options, s
     rec.ok = fly_scenario(rec.scenario, flight, &rec.result, &rec.error);
     if (i >= 12) rec.result.samples.clear();  // keep the trajectories of the plotted flights only
   }, &progress);
-}
-
-// What the tables are made of, over the flights that flew.
-struct CampaignTotals {
-  ClassTally tally[2][6][2];  // environment, class, approaching
-  ClassTally bare[2];
-  int flights_ok = 0, successes = 0, straight_ok = 0, straight_success = 0, hover_ok = 0, hover_success = 0;
-  int frames = 0, false_alarm_frames = 0, errors = 0, not_encountered = 0;
-  std::vector<double> distances;
-  std::vector<FlightResult::TaskTimes> tasks;
-  double render_s = 0.0, app_s = 0.0;
-};
-
-void add_flight(int i, const FlightResult& r, bool hover, CampaignTotals* totals) {
-  CampaignTotals& z = *totals;
-  ++z.flights_ok;
-  z.successes += r.success ? 1 : 0;
-  (hover ? z.hover_ok : z.straight_ok) += 1;
-  (hover ? z.hover_success : z.straight_success) += r.success ? 1 : 0;
-  z.frames += r.frames;
-  z.false_alarm_frames += r.false_alarm_frames;
-  z.render_s += r.render_wall_s;
-  z.app_s += r.app_wall_s;
-  if (z.tasks.empty()) z.tasks = r.tasks;
-  for (std::size_t k = 0; k < r.tasks.size() && k < z.tasks.size(); ++k) {
-    fw::TaskStats& a = z.tasks[k].stats;
-    const fw::TaskStats& b = r.tasks[k].stats;
-    a.max_time_us = std::max(a.max_time_us, b.max_time_us);
-    if (i > 0) {
-      a.runs += b.runs;
-      a.total_time_us += b.total_time_us;
-      a.overruns += b.overruns;
-      a.skips += b.skips;
-    }
-  }
 }
 
 // The flight's obstacles.csv rows, and its test obstacles in the tallies.
@@ -140,32 +110,22 @@ void add_obstacles(int i, const Scenario& sc, const FlightResult& r, std::FILE* 
                  indoor ? "indoor" : "outdoor", approaching ? "approaching" : "static", o.untextured ? 1 : 0,
                  o.test_obstacle ? 1 : 0, o.encountered ? 1 : 0, o.detected ? 1 : 0, o.detection_distance_m,
                  o.hit ? 1 : 0);
-    if (!o.test_obstacle) continue;
-    if (!o.encountered) {
-      ++totals->not_encountered;
-      continue;
-    }
-    ClassTally& t = o.untextured ? totals->bare[indoor ? 0 : 1]
-                                 : totals->tally[indoor ? 0 : 1][int(o.obstacle_class)][approaching ? 1 : 0];
-    ++t.situated;
-    if (o.detected) {
-      ++t.detected;
-      if (!o.untextured) totals->distances.push_back(o.detection_distance_m);
-    }
+    add_obstacle(o, indoor, approaching, totals);
   }
 }
 
-// Figs. 17-18: the first straight flights' trajectories, indoors and
-// outdoors, and their scenarios. False with the failed file named in *error.
-bool plot_first_straight_flight(const std::string& out_dir, const Scenario& sc, const FlightResult& r,
-                                PlotInput* fig17, PlotInput* fig18, std::string* error) {
-  const bool indoor = sc.world.environment.kind == EnvironmentKind::kIndoor;
-  PlotInput& fig = indoor ? *fig17 : *fig18;
-  if (r.samples.empty() || sc.kind == ScenarioKind::kHover || !fig.trajectories.empty()) return true;
-  const int colour = int(fig17->trajectories.size());
-  fig = scenario_plot(sc, "campaign flight " + sc.name);
-  fig.trajectories.push_back(flown_trajectory(sc.name, colour, r.samples));
-  return write_flight_plots(out_dir, indoor ? "indoor_" : "outdoor_", fig, error) &&
+// Figs. 17-18: the first straight flight's trajectory per environment (of
+// those with one: the first 12 keep theirs), and its scenario. Indoor is
+// colour 0, outdoor 1, whichever comes first, so that a shard draws its
+// plot as the whole run would. False with the failed file named in *error.
+bool plot_first_straight_flight(const std::string& out_dir, int i, const Scenario& sc, const FlightResult& r,
+                                CampaignTotals* totals, std::string* error) {
+  const int env = sc.world.environment.kind == EnvironmentKind::kIndoor ? 0 : 1;
+  if (r.samples.empty() || sc.kind == ScenarioKind::kHover || totals->plotted[env].flight >= 0) return true;
+  totals->plotted[env] = PlottedFlight{i, sc.name};
+  PlotInput fig = scenario_plot(sc, "campaign flight " + sc.name);
+  fig.trajectories.push_back(flown_trajectory(sc.name, env, r.samples));
+  return write_flight_plots(out_dir, env == 0 ? "indoor_" : "outdoor_", fig, error) &&
          write_text_file(out_dir + "/flights/" + sc.name + ".scn", describe(sc), error);
 }
 
@@ -181,9 +141,8 @@ bool write_records(const std::string& out_dir, const std::vector<FlightRecord>& 
   std::FILE* ocsv = obstacles_csv.get();
   std::fprintf(fcsv, "flight,name,kind,environment,success,end,duration_s,frames,false_alarm_frames,obstacles\n");
   std::fprintf(ocsv, "flight,object,class,environment,motion,untextured,test,encountered,detected,detection_distance_m,hit\n");
-  PlotInput fig17, fig18;
-  for (int i = 0; i < int(records.size()); ++i) {
-    const FlightRecord& rec = records[std::size_t(i)];
+  for (const FlightRecord& rec : records) {
+    const int i = rec.flight;
     if (!rec.ok) {
       ++totals->errors;
       std::fprintf(stderr, "flight %d: %s\n", i, rec.error.c_str());
@@ -192,103 +151,14 @@ bool write_records(const std::string& out_dir, const std::vector<FlightRecord>& 
     const Scenario& sc = rec.scenario;
     const FlightResult& r = rec.result;
     const bool indoor = sc.world.environment.kind == EnvironmentKind::kIndoor;
-    add_flight(i, r, sc.kind == ScenarioKind::kHover, totals);
+    add_flight(r, sc.kind == ScenarioKind::kHover, totals);
     std::fprintf(fcsv, "%d,%s,%s,%s,%d,%s,%.2f,%d,%d,%zu\n", i, sc.name.c_str(), to_string(sc.kind),
                  indoor ? "indoor" : "outdoor", r.success ? 1 : 0, to_string(r.end), r.duration_s, r.frames,
                  r.false_alarm_frames, sc.world.objects.size());
     add_obstacles(i, sc, r, ocsv, totals);
-    if (!plot_first_straight_flight(out_dir, sc, r, &fig17, &fig18, error)) return false;
+    if (!plot_first_straight_flight(out_dir, i, sc, r, totals, error)) return false;
   }
   return flights_csv.close(error) && obstacles_csv.close(error);
-}
-
-void print_tally_row(std::FILE* out, const char* env, const char* cls, const char* motion, int situated, int detected) {
-  std::fprintf(out, "%-8s %-9s %-12s %9d %9d %7d %8.1f%%\n", env, cls, motion, situated, detected, situated - detected,
-               situated ? 100.0 * detected / situated : 0.0);
-}
-
-// Table 1; answers the textured obstacles situated and detected in all.
-ClassTally print_table1(std::FILE* out, const CampaignTotals& totals) {
-  const ObstacleClass classes[] = {ObstacleClass::kPeople, ObstacleClass::kObstacle, ObstacleClass::kPillar,
-                                   ObstacleClass::kTree, ObstacleClass::kWall, ObstacleClass::kHanging};
-  std::fprintf(out, "\nTable 1 (simulation): detection per class (textured obstacles)\n");
-  std::fprintf(out, "%-8s %-9s %-12s %9s %9s %7s %9s\n", "env", "class", "motion", "situated", "detected", "failed",
-               "accuracy");
-  ClassTally total;
-  for (int e = 0; e < 2; ++e) {
-    int env_s = 0, env_d = 0;
-    for (ObstacleClass c : classes) {
-      for (int m = 0; m < 2; ++m) {
-        const ClassTally& t = totals.tally[e][int(c)][m];
-        if (t.situated == 0) continue;
-        print_tally_row(out, e == 0 ? "indoor" : "outdoor", to_string(c), m ? "approaching" : "static", t.situated,
-                        t.detected);
-        env_s += t.situated;
-        env_d += t.detected;
-      }
-    }
-    if (env_s > 0) print_tally_row(out, e == 0 ? "indoor" : "outdoor", "all", "", env_s, env_d);
-    total.situated += env_s;
-    total.detected += env_d;
-  }
-  print_tally_row(out, "total", "", "", total.situated, total.detected);
-  return total;
-}
-
-void print_untextured(std::FILE* out, const CampaignTotals& totals) {
-  std::fprintf(out, "\nUntextured walls and pillars (the paper's Fig. 15 failure case), on their own:\n");
-  for (int e = 0; e < 2; ++e) {
-    const ClassTally& bare = totals.bare[e];
-    if (bare.situated > 0)
-      std::fprintf(out, "%-8s untextured situated=%d detected=%d failed=%d accuracy=%.1f%%\n",
-                   e == 0 ? "indoor" : "outdoor", bare.situated, bare.detected, bare.situated - bare.detected,
-                   100.0 * bare.detected / bare.situated);
-  }
-  std::fprintf(out, "test obstacles never in view (the flight ended before them): %d\n", totals.not_encountered);
-}
-
-void print_table3(std::FILE* out, const CampaignTotals& z) {
-  std::fprintf(out, "\nTable 3 (simulation): avoidance\n%-10s %8s %8s %8s %9s\n", "scenario", "flights", "success",
-               "failure", "accuracy");
-  const auto row = [&](const char* scenario, int flights, int successes) {
-    std::fprintf(out, "%-10s %8d %8d %8d %8.1f%%\n", scenario, flights, successes, flights - successes,
-                 flights ? 100.0 * successes / flights : 0.0);
-  };
-  row("straight", z.straight_ok, z.straight_success);
-  row("hover", z.hover_ok, z.hover_success);
-  row("total", z.flights_ok, z.successes);
-}
-
-void print_distances(std::FILE* out, const std::vector<double>& distances) {
-  std::vector<double> sorted = distances;
-  std::sort(sorted.begin(), sorted.end());
-  std::fprintf(out, "\nDetection distance (camera to surface at the first flag, textured obstacles, m):\n");
-  if (sorted.empty()) return;
-  auto pct = [&](double p) { return quantile_of_sorted(sorted, p); };
-  std::fprintf(out, "min=%.2f p10=%.2f median=%.2f p90=%.2f max=%.2f\n", sorted.front(), pct(0.1), pct(0.5), pct(0.9),
-               sorted.back());
-  for (double lo = 0.0; lo < 6.0; lo += 0.5) {
-    const auto n = std::count_if(sorted.begin(), sorted.end(), [&](double d) { return d >= lo && d < lo + 0.5; });
-    std::fprintf(out, "  [%.1f, %.1f) m %5ld %s\n", lo, lo + 0.5, static_cast<long>(n),
-                 std::string(std::size_t(60.0 * double(n) / double(sorted.size())), '#').c_str());
-  }
-}
-
-void print_summary(std::FILE* out, const CampaignSettings& settings, const CampaignTotals& z, double wall) {
-  const ClassTally total = print_table1(out, z);
-  print_untextured(out, z);
-  print_table3(out, z);
-  print_distances(out, z.distances);
-  std::fprintf(out, "\nFirmware tasks over the campaign (closed loop, host timer):\n");
-  print_task_times(z.tasks, out, 10);
-  std::fprintf(out, "\nflights=%d errors=%d frames=%d false_alarm_frames=%d wall_s=%.1f jobs=%d "
-               "simulated_fps=%.1f (render %.1f ms/frame, app %.1f ms/frame)\n",
-               settings.flights, z.errors, z.frames, z.false_alarm_frames, wall, settings.jobs,
-               z.frames / std::max(wall, 1e-9), 1e3 * z.render_s / std::max(z.frames, 1),
-               1e3 * z.app_s / std::max(z.frames, 1));
-  std::fprintf(out, "detection_accuracy=%.4f avoidance_success=%.4f obstacles=%d flights=%d\n",
-               total.situated ? double(total.detected) / total.situated : 0.0,
-               z.flights_ok ? double(z.successes) / z.flights_ok : 0.0, total.situated, z.flights_ok);
 }
 
 }  // namespace
@@ -309,13 +179,21 @@ int run_campaign_command(const CliArgs& args, const std::string& default_data_di
     return command_error("campaign", error, 1);
   }
   const FlightOptions options = campaign_flight_options(args, default_data_dir);
-  std::vector<FlightRecord> records(static_cast<std::size_t>(settings.flights));
+  std::vector<FlightRecord> records;
   const double wall = fly_all(settings, options, &records);
   CampaignTotals totals;
-  // Table 1, Table 3 and the rest, on stdout and in summary.txt.
+  const bool sharded = args.has(kShardOption.name);
+  const int flown = int(records.size());
+  const std::string note = sharded ? shard_note(settings.shard, settings.flights, "flights") : "";
+  // Table 1, Table 3 and the rest, on stdout and in summary.txt; a shard's
+  // totals and manifest last, for merge.
   if (!write_records(settings.out_dir, records, &totals, &error) ||
       !print_report(settings.out_dir + "/summary.txt",
-                    [&](std::FILE* out) { print_summary(out, settings, totals, wall); }, &error))
+                    [&](std::FILE* out) { print_campaign_summary(out, flown, settings.jobs, totals, wall, note); },
+                    &error) ||
+      (sharded && !write_campaign_totals(settings.out_dir + "/" + kCampaignTotalsName, totals, &error)) ||
+      !finish_shard_run(args, "campaign", settings.out_dir, settings.shard,
+                        ShardRunFacts{settings.flights, options.textures_dir, settings.jobs, {wall}}, &error))
     return command_error("campaign", error, 1);
   return totals.errors == 0 ? 0 : 1;
 }

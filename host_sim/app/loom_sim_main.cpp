@@ -17,6 +17,7 @@
 #include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/intruders_command.hpp"
 #include "host_sim/app/main_options.hpp"
+#include "host_sim/app/merge_command.hpp"
 #include "host_sim/app/motion_eval_command.hpp"
 #include "host_sim/app/sitl_command.hpp"
 #include "host_sim/app/state_eval_command.hpp"
@@ -177,6 +178,7 @@ int main(int argc, char** argv) {
       {"sitl", [](const CliArgs& a) { return loom::host::run_sitl_command(a, LOOM_DEFAULT_DATA_DIR); }},
       {"state-eval", [](const CliArgs& a) { return loom::host::run_state_eval_command(a, LOOM_DEFAULT_DATA_DIR); }},
       {"budget-check", [](const CliArgs& a) { return loom::host::run_budget_check_command(a, LOOM_BUDGETS_DIR); }},
+      {"merge", loom::host::run_merge_command},
       {"bench", run_bench_command},
   };
   for (const Command& c : kCommands)
