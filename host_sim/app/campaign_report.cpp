@@ -8,7 +8,6 @@
 #include "host_sim/app/fly_command.hpp"
 #include "host_sim/app/shard_values.hpp"
 #include "host_sim/replay/output_files.hpp"
-#include "host_sim/scoring/csv_fields.hpp"
 #include "host_sim/scoring/quantile.hpp"
 
 namespace loom::host {
@@ -238,18 +237,12 @@ bool write_campaign_totals(const std::string& path, const CampaignTotals& z, std
 
 bool read_campaign_totals(const std::string& path, CampaignTotals* z, std::string* error) {
   *z = CampaignTotals{};
-  std::string text;
   ValueReader r;
-  long long format = 0;
   std::vector<long long> counts;
-  if (!read_text_file(path, &text, error) || !r.parse(text, path, error) || !r.integer(kTotalsMagic, &format, error))
-    return false;
-  if (format != kTotalsFormat) return r.refuse("format " + std::to_string(format) + ", not this loom_sim's", error);
-  if (!r.integers("counts", &counts, error) || !r.reals("distances_m", &z->distances, error) ||
+  if (!read_value_file(path, kTotalsMagic, kTotalsFormat, &r, error)) return false;
+  if (!r.counts("counts", &counts, error) || !r.reals("distances_m", &z->distances, error) ||
       !r.real("render_s", &z->render_s, error) || !r.real("app_s", &z->app_s, error))
     return false;
-  for (long long c : counts)
-    if (c < 0 || c > 2147483647) return r.refuse("a count out of range", error);
   if (!set_counts(counts, z)) return r.refuse("'counts' does not hold the campaign's counts", error);
   for (const std::string& line : r.all("task")) {
     FlightResult::TaskTimes t;

@@ -33,4 +33,35 @@ bool merge_shard_csv_text(const std::vector<CsvShardPart>& parts, long long item
 bool merge_shard_csvs(const std::vector<CsvShardPart>& parts, long long items, const CsvRowItem& item_of,
                       const std::string& out_path, std::string* error);
 
+// The records of merged rows (a header, then one row per work item): each
+// row read by `read`, every item 0..items-1 once and in order, else false
+// naming the first item missing or the row that is not a record.
+template <typename Record>
+bool read_item_rows(const std::string& csv, long long items, bool (*read)(const std::string&, Record*),
+                    std::vector<Record>* records, std::string* error) {
+  records->clear();
+  std::size_t start = csv.find('\n');
+  long long expected = 0;
+  while (start != std::string::npos && start + 1 < csv.size()) {
+    const std::size_t end = csv.find('\n', start + 1);
+    const std::string row = csv.substr(start + 1, end == std::string::npos ? std::string::npos : end - start - 1);
+    start = end;
+    long long item = -1;
+    Record r;
+    if (!first_field_item(row, &item) || item != expected) {
+      *error = "the shards' records have no item " + std::to_string(expected) + " (a shard's records lost rows)";
+      return false;
+    }
+    if (!read(row, &r)) {
+      *error = "item " + std::to_string(item) + ": not a record: " + row;
+      return false;
+    }
+    records->push_back(r);
+    ++expected;
+  }
+  if (expected == items) return true;
+  *error = "the shards' records end at item " + std::to_string(expected) + " of " + std::to_string(items);
+  return false;
+}
+
 }  // namespace loom::host

@@ -128,8 +128,9 @@ int summed_jobs(const std::vector<ShardFolder>& shards) {
 
 std::string merge_note(const std::vector<ShardFolder>& shards, const std::string& host_figures) {
   return "merged by loom_sim merge from " + std::to_string(shards.size()) +
-         " shards (docs/closed-loop.md, \"Sharding and merging\"); the shards' hosts measured " + host_figures +
-         " (wall_s: the longest shard's, jobs: the shards' summed); every other figure is the run's";
+         " shards (docs/closed-loop.md, \"Sharding and merging\"): every figure is the run's but the host's "
+         "timings, here the shards' hosts' (" + host_figures + "); the wall time is the longest shard's, jobs the "
+         "shards' sum";
 }
 
 }  // namespace loom::host

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/decimal_number.hpp"
+#include "host_sim/scoring/csv_fields.hpp"
 
 namespace loom::host {
 
@@ -18,9 +19,7 @@ bool ValueWriter::text(const std::string& name, const std::string& value) {
   return true;
 }
 
-namespace {
-
-std::string real_text(double v) {
+std::string exact_real_text(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[40];
@@ -28,14 +27,12 @@ std::string real_text(double v) {
   return buf;
 }
 
-}  // namespace
-
 void ValueWriter::integer(const std::string& name, long long value) { text(name, std::to_string(value)); }
-void ValueWriter::real(const std::string& name, double value) { text(name, real_text(value)); }
+void ValueWriter::real(const std::string& name, double value) { text(name, exact_real_text(value)); }
 
 void ValueWriter::reals(const std::string& name, const std::vector<double>& values) {
   std::string line = std::to_string(values.size());
-  for (double v : values) line += " " + real_text(v);
+  for (double v : values) line += " " + exact_real_text(v);
   text(name, line);
 }
 
@@ -184,11 +181,105 @@ bool ValueReader::integers(const std::string& name, std::vector<long long>* valu
   return true;
 }
 
+bool ValueReader::counts(const std::string& name, std::vector<long long>* values, std::string* error) const {
+  if (!integers(name, values, error)) return false;
+  for (long long v : *values)
+    if (v < 0 || v > 2147483647) return refuse("'" + name + "': " + std::to_string(v) + " is not a count", error);
+  return true;
+}
+
 std::vector<std::string> ValueReader::all(const std::string& name) const {
   std::vector<std::string> values;
   for (const Line& l : lines_)
     if (l.name == name) values.push_back(l.value);
   return values;
+}
+
+bool read_value_file(const std::string& path, const std::string& magic, long long format, ValueReader* reader,
+                     std::string* error) {
+  std::string text;
+  long long found = 0;
+  if (!read_text_file(path, &text, error) || !reader->parse(text, path, error) ||
+      !reader->integer(magic, &found, error))
+    return false;
+  return found == format ||
+         reader->refuse(magic + " format " + std::to_string(found) + ", this loom_sim reads format " +
+                            std::to_string(format),
+                        error);
+}
+
+void FieldWriter::next() {
+  if (!first_) row_ += ",";
+  first_ = false;
+}
+
+FieldWriter& FieldWriter::real(double v) {
+  next();
+  row_ += exact_real_text(v);
+  return *this;
+}
+
+FieldWriter& FieldWriter::integer(long long v) {
+  next();
+  row_ += std::to_string(v);
+  return *this;
+}
+
+FieldWriter& FieldWriter::text(const std::string& v) {
+  next();
+  for (char c : v) row_ += c == '\n' || c == '\r' ? ' ' : c;
+  return *this;
+}
+
+FieldReader::FieldReader(const std::string& row, std::size_t fields) {
+  std::size_t start = 0;
+  while (fields_.size() + 1 < fields) {
+    const std::size_t comma = row.find(',', start);
+    if (comma == std::string::npos) break;
+    fields_.push_back(row.substr(start, comma - start));
+    start = comma + 1;
+  }
+  fields_.push_back(row.substr(start));
+  ok_ = fields_.size() == fields;
+}
+
+const std::string* FieldReader::take() {
+  if (!ok_ || next_ >= fields_.size()) {
+    ok_ = false;
+    return nullptr;
+  }
+  return &fields_[next_++];
+}
+
+bool FieldReader::real(double* v) {
+  const std::string* f = take();
+  return ok_ = f != nullptr && read_real(*f, v);
+}
+
+bool FieldReader::integer(long long* v) {
+  const std::string* f = take();
+  return ok_ = f != nullptr && read_integer(*f, v);
+}
+
+bool FieldReader::integer(long long min, long long max, int* v) {
+  long long n = 0;
+  if (!integer(&n) || n < min || n > max) return ok_ = false;
+  *v = static_cast<int>(n);
+  return true;
+}
+
+bool FieldReader::flag(bool* v) {
+  int n = 0;
+  if (!integer(0, 1, &n)) return false;
+  *v = n == 1;
+  return true;
+}
+
+bool FieldReader::text(std::string* v) {
+  const std::string* f = take();
+  if (f == nullptr) return false;
+  *v = *f;
+  return true;
 }
 
 }  // namespace loom::host

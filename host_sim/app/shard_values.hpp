@@ -39,6 +39,8 @@ class ValueReader {
   bool real(const std::string& name, double* value, std::string* error) const;
   bool reals(const std::string& name, std::vector<double>* values, std::string* error) const;
   bool integers(const std::string& name, std::vector<long long>* values, std::string* error) const;
+  // integers() each 0 to INT_MAX: counts of a run.
+  bool counts(const std::string& name, std::vector<long long>* values, std::string* error) const;
   // Every line called `name`, in order (the values' text).
   std::vector<std::string> all(const std::string& name) const;
   // The same as integer(), for an int in [min, max].
@@ -58,6 +60,50 @@ class ValueReader {
   std::string source_;
   std::vector<Line> lines_;
 };
+
+// One CSV row of exact values (a shard's per-item records, merged by the
+// CSV merger): fields joined by commas, doubles as above; text loses its
+// newlines (a row is one line), and only the last field may hold commas.
+class FieldWriter {
+ public:
+  FieldWriter& real(double v);
+  FieldWriter& integer(long long v);
+  FieldWriter& text(const std::string& v);
+  const std::string& row() const { return row_; }
+
+ private:
+  void next();
+  std::string row_;
+  bool first_ = true;
+};
+// Reads such a row field by field: `fields` of them, the last to the row's
+// end. Once a read fails every later one fails, and ok() is false.
+class FieldReader {
+ public:
+  FieldReader(const std::string& row, std::size_t fields);
+  bool real(double* v);
+  bool integer(long long* v);
+  bool integer(long long min, long long max, int* v);
+  bool flag(bool* v);  // 0 or 1
+  bool text(std::string* v);
+  // Every field read and nothing failed.
+  bool ok() const { return ok_ && next_ == fields_.size(); }
+
+ private:
+  const std::string* take();
+  std::vector<std::string> fields_;
+  std::size_t next_ = 0;
+  bool ok_ = true;
+};
+
+// The text a double is written as here: %.17g, or "inf", "-inf", "nan".
+std::string exact_real_text(double v);
+
+// Reads `path` as a value file whose first line is "MAGIC FORMAT" (a
+// shard's totals): false, naming the file, when it is not whole or not of
+// this kind and format.
+bool read_value_file(const std::string& path, const std::string& magic, long long format, ValueReader* reader,
+                     std::string* error);
 
 // The whole of a double's and an integer's text as written above; false when
 // `text` is not exactly one ("inf", "-inf" and "nan" are read as written).
