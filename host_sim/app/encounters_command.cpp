@@ -5,47 +5,14 @@
 #include <cmath>
 #include <cstdio>
 
-#include "host_sim/replay/progress_meter.hpp"
+#include "host_sim/app/encounter_report.hpp"
+#include "host_sim/app/shard_run.hpp"
 #include "host_sim/flight/flight_plot.hpp"
 #include "host_sim/replay/output_files.hpp"
-#include "host_sim/scoring/quantile.hpp"
+#include "host_sim/replay/progress_meter.hpp"
 
 namespace loom::host {
 namespace {
-
-constexpr int kEncounterPolicyCount = 4;
-constexpr DecisionPolicy kEncounterPolicies[kEncounterPolicyCount] = {
-    DecisionPolicy::kStraight, DecisionPolicy::kReactiveOnly, DecisionPolicy::kFreeZoneOnly, DecisionPolicy::kFull};
-
-// One policy's flight of one encounter.
-struct EncounterRun {
-  bool ok = false;  // flown (false: start-up refused, see error)
-  std::string error;
-  FlightResult flight;  // its samples kept for the plotted encounter only
-};
-
-struct EncounterRecord {
-  Encounter encounter;
-  EncounterRun runs[kEncounterPolicyCount];
-};
-
-// Goal reached in time, no collision, the safety zone kept.
-bool succeeded(const EncounterRun& r) {
-  return r.ok && r.flight.end == FlightEnd::kGoalReached && !r.flight.safety_violated;
-}
-
-// Flown length / straight mission length - 1 (0 for a flight that could not start).
-double path_overhead(const Scenario& s, const EncounterRun& r) {
-  const NedPoint& g = s.waypoints_ned.back();
-  const double dx = g.x_m - s.start_ned.x_m, dy = g.y_m - s.start_ned.y_m, dz = g.z_m - s.start_ned.z_m;
-  return r.ok ? r.flight.path_length_m / std::sqrt(dx * dx + dy * dy + dz * dz) - 1.0 : 0.0;
-}
-
-std::uint32_t plan_overruns(const FlightResult& r) {
-  for (const FlightResult::TaskTimes& t : r.tasks)
-    if (std::string(t.name) == "plan") return t.stats.overruns;
-  return 0;
-}
 
 struct Settings {
   int n = 0;
@@ -57,6 +24,7 @@ struct Settings {
   int only = -1;        // fly this encounter alone (its index), -1: all
   bool events = false;  // keep every flight's event log (OUT/events/)
   std::string textures_dir;
+  ShardSpec shard;  // the encounters this run flies (docs/closed-loop.md, "Sharding and merging")
 };
 
 // The options of `loom_sim encounters` (README.md's command list).
@@ -68,9 +36,11 @@ constexpr OptionSpec kOptions[] = {
     conflicting(flag_option("--truth-tracks", "obstacle tracks from the truth"), "--interim-track-adapter"),
     flag_option("--interim-track-adapter", "the interim track adapter"),
     int_option("--jobs", 1, 256, "jobs", "parallel flights"),
-    int_option("--only", 0, 99999, "", "fly encounter I of the set alone"),
+    // One encounter is no set to share out.
+    conflicting(int_option("--only", 0, 99999, "", "fly encounter I of the set alone"), "--shard"),
     flag_option("--events", "every flight's event log into OUT/events/"),
     text_option("--data", "the data folder"),
+    kShardOption,
 };
 
 // 0 when the command line can run, else its status (the reason on stderr).
@@ -90,7 +60,14 @@ int read_settings(const CliArgs& args, const char* default_data_dir, Settings* s
   s->events = args.has("--events");
   if (s->only >= s->n) return command_error("encounters", "--only I needs I < --n N", 2);
   s->textures_dir = textures_dir_of(args, default_data_dir);
-  return 0;
+  return start_shard_run(args, "encounters", s->out_dir, &s->shard);
+}
+
+// Where the planner's moving obstacles come from, for the report.
+const char* pipeline_of(const Settings& s) {
+  return s.truth_tracks            ? "planner obstacles from truth (--truth-tracks)"
+         : s.interim_track_adapter ? "whole pipeline, moving obstacles from the interim track adapter"
+                                   : "whole pipeline, moving obstacles from the tracks' states";
 }
 
 bool write_csv(const Settings& settings, const std::vector<EncounterRecord>& records, std::string* error) {
@@ -135,8 +112,6 @@ bool write_event_logs(const Settings& settings, const std::vector<EncounterRecor
     }
   return true;
 }
-
-double fraction(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
 
 }  // namespace
 
@@ -209,100 +184,76 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   }
   EncounterSpec spec;
   spec.interim_track_adapter = settings.interim_track_adapter;
-  const int first = settings.only >= 0 ? settings.only : 0;
-  const int count = settings.only >= 0 ? 1 : settings.n;
+  // The set's encounters, or --only's one, or a shard's share of the set.
+  const int first = settings.only >= 0 ? settings.only : settings.shard.index - 1;
+  const int stride = settings.only >= 0 ? 1 : settings.shard.count;
+  const int count = settings.only >= 0 ? 1 : int(settings.shard.owned_of(settings.n));
   std::vector<EncounterRecord> records(static_cast<std::size_t>(count));
   ProgressMeter progress("encounters", "encounters", count);
   const double wall_s = run_jobs(count, settings.jobs, [&](int i) {
-    records[std::size_t(i)] = fly_encounter(spec, settings.seed, first + i, settings.truth_tracks,
-                                            settings.textures_dir, i == 0, settings.events);
+    const int index = first + i * stride;  // its draw comes from its index alone
+    records[std::size_t(i)] = fly_encounter(spec, settings.seed, index, settings.truth_tracks, settings.textures_dir,
+                                            index == (settings.only >= 0 ? settings.only : 0), settings.events);
   }, &progress);
   if (settings.events && !write_event_logs(settings, records, &error)) return command_error("encounters", error, 1);
 
-  // Tallies per geometry and policy; then rows by static obstacle (without,
-  // with) and by intruder count (1, 2, 3); "all" last.
-  constexpr int kStaticRow = kEncounterGeometryCount, kCountRow = kStaticRow + 2, kAllRow = kCountRow + 3;
-  int flown[kAllRow + 1][kEncounterPolicyCount] = {};
-  int ok[kAllRow + 1][kEncounterPolicyCount] = {};
-  std::vector<double> separation[kEncounterPolicyCount], overhead[kEncounterPolicyCount], plan_ms;
-  long plans[kEncounterPolicyCount] = {}, replans[kEncounterPolicyCount] = {}, reactive[kEncounterPolicyCount] = {};
-  long overruns = 0, plan_runs = 0;
-  int max_nodes = 0, node_capacity = 0, errors = 0;
-  for (const EncounterRecord& rec : records) {
-    const int g = static_cast<int>(rec.encounter.geometry);
-    for (int p = 0; p < kEncounterPolicyCount; ++p) {
-      const EncounterRun& r = rec.runs[p];
-      if (!r.ok) {
-        ++errors;
-        continue;
-      }
-      const FlightResult& f = r.flight;
-      const int rows[] = {g, kStaticRow + (rec.encounter.static_obstacle ? 1 : 0),
-                          kCountRow + std::clamp(rec.encounter.intruders, 1, 3) - 1, kAllRow};
-      for (int row : rows) {
-        ++flown[row][p];
-        if (succeeded(r)) ++ok[row][p];
-      }
-      separation[p].push_back(f.min_separation_m);
-      if (f.end == FlightEnd::kGoalReached) overhead[p].push_back(path_overhead(rec.encounter.scenario, r));
-      plans[p] += f.planner_counters.plans;
-      replans[p] += f.planner_counters.replans;
-      reactive[p] += f.planner_counters.reactive_actions;
-      if (kEncounterPolicies[p] == DecisionPolicy::kFull) {
-        plan_ms.insert(plan_ms.end(), f.plan_times_ms.begin(), f.plan_times_ms.end());
-        overruns += plan_overruns(f);
-        plan_runs += static_cast<long>(f.plan_times_ms.size());
-        max_nodes = std::max(max_nodes, f.max_tree_nodes_used);
-        node_capacity = std::max(node_capacity, f.tree_node_capacity);
-      }
-    }
-  }
-  if (!write_csv(settings, records, &error) || (!records.empty() && !write_plots(settings, records.front(), &error)))
+  EncounterTotals totals;
+  for (const EncounterRecord& rec : records)
+    add_encounter(rec, encounter_flight_options(rec.encounter, DecisionPolicy::kFull, false, "").safety_radius_m,
+                  &totals);
+  // The plots are the set's first encounter's (a shard without it has none).
+  const bool plotted = !records.empty() && records.front().encounter.index == (settings.only >= 0 ? settings.only : 0);
+  if (!write_csv(settings, records, &error) || (plotted && !write_plots(settings, records.front(), &error)))
     return command_error("encounters", error, 1);
+  const bool sharded = args.has(kShardOption.name);
+  EncounterReportHeader header;
+  header.flown = count;
+  header.encounters = sharded ? count : settings.n;
+  header.seed = settings.seed;
+  header.pipeline = pipeline_of(settings);
+  header.jobs = settings.jobs;
+  header.wall_s = wall_s;
+  header.out_dir = settings.out_dir;
+  header.note = sharded ? shard_note(settings.shard, settings.n, "encounters") : "";
+  print_encounter_report(stdout, header, totals);
+  // A shard's totals and manifest last, for merge.
+  if ((sharded && !write_encounter_totals(settings.out_dir + "/" + kEncounterTotalsName, totals, &error)) ||
+      !finish_shard_run(args, "encounters", settings.out_dir, settings.shard,
+                        ShardRunFacts{settings.n, settings.textures_dir, settings.jobs, {wall_s}}, &error))
+    return command_error("encounters", error, 1);
+  return 0;
+}
 
-  std::printf("encounters: %d, seed %u, %s, %d jobs, wall %.1f s, %d flights refused\n", count, settings.seed,
-              settings.truth_tracks            ? "planner obstacles from truth (--truth-tracks)"
-              : settings.interim_track_adapter ? "whole pipeline, moving obstacles from the interim track adapter"
-                                               : "whole pipeline, moving obstacles from the tracks' states",
-              settings.jobs, wall_s, errors);
-  std::printf("\nsuccess (goal in time, no collision, safety zone %.2f m kept against the true intruders)\n",
-              encounter_flight_options(records.front().encounter, DecisionPolicy::kFull, false, "").safety_radius_m);
-  std::printf("%-18s %6s", "encounters", "flown");
-  for (DecisionPolicy p : kEncounterPolicies) std::printf(" %15s", to_string(p));
-  std::printf("\n");
-  const char* const kExtraRows[] = {"no_static_obstacle", "static_obstacle", "1_intruder", "2_intruders",
-                                    "3_intruders", "all"};
-  for (int g = 0; g <= kAllRow; ++g) {
-    const char* name = g < kEncounterGeometryCount ? to_string(static_cast<EncounterGeometry>(g))
-                                                   : kExtraRows[g - kEncounterGeometryCount];
-    std::printf("%-18s %6d", name, flown[g][0]);
-    for (int p = 0; p < kEncounterPolicyCount; ++p) std::printf(" %15.3f", fraction(ok[g][p], flown[g][p]));
-    std::printf("\n");
+int merge_encounter_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir) {
+  // The run's settings from its options, as the shards read them.
+  std::vector<std::string> options = shards.front().manifest.options;
+  options.push_back("--out " + out_dir);
+  const StoredCommandLine line("encounters", options);
+  Settings settings;
+  if (const int status = read_settings(line.args(), "", &settings)) return status;
+  EncounterTotals totals;
+  std::string error;
+  for (const ShardFolder& s : shards) {
+    EncounterTotals t;
+    if (!read_encounter_totals(s.dir + "/" + kEncounterTotalsName, &t, &error)) return command_error("merge", error, 1);
+    add_totals(t, &totals);
   }
-  std::printf("\n%-16s %12s %12s %12s %12s %10s %10s %10s\n", "policy", "min_sep_p5_m", "min_sep_p50_m",
-              "overhead_p50", "overhead_p90", "plans", "replans", "react_steps");
-  for (int p = 0; p < kEncounterPolicyCount; ++p) {
-    const bool any = !separation[p].empty();
-    const bool any_overhead = !overhead[p].empty();
-    std::printf("%-16s %12.2f %12.2f %12.3f %12.3f %10ld %10ld %10ld\n", to_string(kEncounterPolicies[p]),
-                any ? quantile_of(separation[p], 0.05) : 0.0, any ? quantile_of(separation[p], 0.5) : 0.0,
-                any_overhead ? quantile_of(overhead[p], 0.5) : 0.0, any_overhead ? quantile_of(overhead[p], 0.9) : 0.0,
-                plans[p], replans[p], reactive[p]);
-  }
-  const double p50 = plan_ms.empty() ? 0.0 : quantile_of(plan_ms, 0.5);
-  const double p99 = plan_ms.empty() ? 0.0 : quantile_of(plan_ms, 0.99);
-  const double pmax = plan_ms.empty() ? 0.0 : quantile_of(plan_ms, 1.0);
-  std::printf("\nplan task (full decision, host timer): %ld runs, p50 %.3f ms, p99 %.3f ms, max %.3f ms, "
-              "%ld overruns of its %lld us budget; tree nodes used at most %d of %d\n",
-              plan_runs, p50, p99, pmax, overruns, static_cast<long long>(fw::task_row(fw::TaskId::kPlan).budget_us),
-              max_nodes, node_capacity);
-  std::printf("files: %s/encounters.csv, %s/encounter0_top.svg, %s/encounter0_side.svg\n", settings.out_dir.c_str(),
-              settings.out_dir.c_str(), settings.out_dir.c_str());
-  const int all = kAllRow;
-  std::printf("encounters=%d success=%.3f straight=%.3f reactive_only=%.3f free_zone_only=%.3f plan_p50_ms=%.3f "
-              "plan_p99_ms=%.3f\n",
-              settings.n, fraction(ok[all][3], flown[all][3]), fraction(ok[all][0], flown[all][0]),
-              fraction(ok[all][1], flown[all][1]), fraction(ok[all][2], flown[all][2]), p50, p99);
+  // encounters.csv merged; the plots (the shard with encounter 0) and the event logs copied.
+  if (!merge_indexed_csv(shards, "encounters.csv", out_dir, &error) ||
+      !copy_unclaimed_files(
+          shards, [](const std::string& p) { return p == "encounters.csv" || p == kEncounterTotalsName; }, out_dir,
+          &error))
+    return command_error("merge", error, 1);
+  EncounterReportHeader header;
+  header.flown = header.encounters = settings.n;
+  header.seed = settings.seed;
+  header.pipeline = pipeline_of(settings);
+  header.jobs = summed_jobs(shards);
+  header.wall_s = longest_wall_s(shards).empty() ? 0.0 : longest_wall_s(shards).front();
+  header.out_dir = out_dir;
+  header.note = merge_note(shards, "the wall time, the jobs, the plan task's times and overruns (and encounters.csv's "
+                                   "plan_overruns column)");
+  print_encounter_report(stdout, header, totals);
   return 0;
 }
 

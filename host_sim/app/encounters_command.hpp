@@ -8,9 +8,11 @@
 // docs/closed-loop.md, "Encounters", explains how to read it.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "algo/planning/decision.hpp"
 #include "host_sim/app/cli_args.hpp"
+#include "host_sim/app/shard_merge.hpp"
 #include "host_sim/flight/encounter.hpp"
 #include "host_sim/flight/flight.hpp"
 
@@ -21,5 +23,10 @@ namespace loom::host {
 FlightOptions encounter_flight_options(const Encounter& e, DecisionPolicy policy, bool truth_tracks,
                                        const std::string& textures_dir);
 int run_encounters_command(const CliArgs& args, const char* default_data_dir);
+// `loom_sim merge` of encounters shards (`--shard K/N`, docs/closed-loop.md,
+// "Sharding and merging"): encounters.csv merged, the plots and event logs
+// copied, the report printed from the shards' totals added up. 0, or 1
+// with the reason said when a file cannot be merged.
+int merge_encounter_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir);
 
 }  // namespace loom::host
