@@ -8,13 +8,23 @@
 // kinds and the named triples, N flights each per seed, judged for the
 // safe state within bound (host_sim/flight/stacked_campaign.hpp,
 // docs/faults.md, "Stacked faults"); the same files, the same exit status.
+// `--shard K/N` (needs --out): flight i of the run (over the seeds with
+// --stacked) is shard (i mod N) + 1's; docs/closed-loop.md, "Sharding and merging".
 #pragma once
 #include <string>
+#include <vector>
 
 #include "host_sim/app/cli_args.hpp"
+#include "host_sim/app/shard_merge.hpp"
 
 namespace loom::host {
 
 int run_fault_campaign_command(const CliArgs& args, const std::string& default_data_dir);
+// `loom_sim merge` of fault-campaign shards (`--shard K/N`, either mode;
+// docs/closed-loop.md, "Sharding and merging"): injections.csv merged, the
+// table printed from the shards' records in flight order into summary.txt.
+// The run's exit status (1 when a flight failed), 1 with the reason said
+// when a file cannot be merged.
+int merge_fault_campaign_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir);
 
 }  // namespace loom::host

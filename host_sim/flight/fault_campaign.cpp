@@ -125,14 +125,23 @@ bool fly_fault_flight(const std::vector<FaultInjection>& faults, std::uint32_t s
   return parse_scenario(text, scenario_seed, &scenario, error) && fly_scenario(scenario, options, result, error);
 }
 
+int fault_campaign_flights(const FaultCampaignSettings& settings) {
+  return settings.injections_per_kind * kInjectedFaultCount + 1;
+}
+
 double run_fault_campaign(const FaultCampaignSettings& settings, std::vector<FaultFlightRecord>* records) {
-  const int flights = settings.injections_per_kind * kInjectedFaultCount + 1;
-  records->assign(std::size_t(flights), FaultFlightRecord{});
+  const int flights = fault_campaign_flights(settings);
+  std::vector<int> flown;
+  for (int i = 0; i < flights; ++i)
+    if (!settings.flies || settings.flies(i)) flown.push_back(i);
+  records->assign(flown.size(), FaultFlightRecord{});
   const fw::AppConfig app = fault_campaign_app();
   const double period_s = 1.0 / kFaultCampaignFps_hz;
-  return run_jobs(flights, settings.jobs, [&](int i) {
-    FaultFlightRecord& rec = (*records)[std::size_t(i)];
+  return run_jobs(int(flown.size()), settings.jobs, [&](int k) {
+    FaultFlightRecord& rec = (*records)[std::size_t(k)];
+    const int i = flown[std::size_t(k)];
     const auto w0 = std::chrono::steady_clock::now();
+    rec.flight = i;
     rec.control = i == flights - 1;
     if (!rec.control) rec.injection = draw_fault_injection(i, settings.seed, period_s, app);
     FlightResult result;
@@ -196,9 +205,8 @@ bool write_fault_campaign_csv(const std::string& path, const std::vector<FaultFl
     std::fprintf(csv,
                  "flight,kind,onset_s,duration_s,flew,reached,time_to_safe_s,bound_s,recovered,collision,other_faults,"
                  "handover_due,handover_s,handover_bound_s,wall_s,error\n");
-    for (std::size_t i = 0; i < records.size(); ++i) {
-      const FaultFlightRecord& r = records[i];
-      std::fprintf(csv, "%zu,%s,%.4f,%.4f,%d,%d,%.4f,%.4f,%d,%d,%u,%d,%.4f,%.4f,%.3f,%s\n", i,
+    for (const FaultFlightRecord& r : records) {
+      std::fprintf(csv, "%d,%s,%.4f,%.4f,%d,%d,%.4f,%.4f,%d,%d,%u,%d,%.4f,%.4f,%.3f,%s\n", r.flight,
                    r.control ? "none" : to_string(r.injection.kind), r.control ? 0.0 : r.injection.onset_s,
                    r.control ? 0.0 : r.injection.duration_s, r.flew ? 1 : 0, r.reached ? 1 : 0, r.time_to_safe_s,
                    r.bound_s, r.recovered ? 1 : 0, r.collision ? 1 : 0, r.other_faults, r.handover_due, r.handover_s,

@@ -10,6 +10,7 @@
 #pragma once
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,13 @@ struct FaultCampaignSettings {
   std::uint32_t seed = 1;
   int jobs = 2;
   std::string textures_dir;  // "" = procedural textures
+  // The flights this run flies, by index (a shard's, docs/closed-loop.md,
+  // "Sharding and merging"); empty: every flight.
+  std::function<bool(int flight)> flies;
 };
 
 struct FaultFlightRecord {
+  int flight = 0;             // its index in the campaign: its draw and its seed
   bool control = false;       // the flight without a fault
   FaultInjection injection;
   bool flew = false;          // fly_scenario ran (false: it could not start; error says why)
@@ -78,8 +83,10 @@ FaultInjection draw_fault_injection(int index, std::uint32_t seed, double period
 void judge_fault_flight(const FlightResult& result, const fw::AppConfig& app, double period_s,
                         FaultFlightRecord* record);
 
-// Flies the campaign: N per kind and the control flight; records in order
-// (the control flight last). Answers the wall time.
+// The campaign's flights: N per kind and the control flight (the last).
+int fault_campaign_flights(const FaultCampaignSettings& settings);
+// Flies the campaign's flights (those settings.flies takes); records in
+// flight order. Answers the wall time.
 double run_fault_campaign(const FaultCampaignSettings& settings, std::vector<FaultFlightRecord>* records);
 // The table per kind; true when every injection reached its safe state in
 // time, no flight failed to fly or collided, and the control flight raised nothing.

@@ -146,23 +146,33 @@ std::string describe_injections(const std::vector<FaultInjection>& injections) {
   return text;
 }
 
+int stacked_flights_per_seed(const StackedCampaignSettings& settings) {
+  const int groups = settings.only_groups.empty() ? static_cast<int>(stacked_groups().size())
+                                                  : static_cast<int>(settings.only_groups.size());
+  return settings.flights_per_group * groups + 1;
+}
+
 double run_stacked_campaign_seed(const StackedCampaignSettings& settings, std::uint32_t seed,
                                  std::vector<StackedFlightRecord>* records) {
   const std::vector<StackedGroup>& groups = stacked_groups();
-  std::vector<int> flown = settings.only_groups;
-  if (flown.empty())
-    for (int g = 0; g < static_cast<int>(groups.size()); ++g) flown.push_back(g);
-  const int group_count = static_cast<int>(flown.size());
-  const int flights = settings.flights_per_group * group_count + 1;
-  std::vector<StackedFlightRecord> recs(static_cast<std::size_t>(flights));
+  std::vector<int> flown_groups = settings.only_groups;
+  if (flown_groups.empty())
+    for (int g = 0; g < static_cast<int>(groups.size()); ++g) flown_groups.push_back(g);
+  const int group_count = static_cast<int>(flown_groups.size());
+  const int flights = stacked_flights_per_seed(settings);
+  std::vector<int> flown;
+  for (int i = 0; i < flights; ++i)
+    if (!settings.flies || settings.flies(seed, i)) flown.push_back(i);
+  std::vector<StackedFlightRecord> recs(flown.size());
   const fw::AppConfig app = fault_campaign_app();
   const double period_s = 1.0 / kFaultCampaignFps_hz;
-  const double wall_s = run_jobs(flights, settings.jobs, [&](int i) {
-    StackedFlightRecord& rec = recs[std::size_t(i)];
+  const double wall_s = run_jobs(int(flown.size()), settings.jobs, [&](int k) {
+    StackedFlightRecord& rec = recs[std::size_t(k)];
+    const int i = flown[std::size_t(k)];
     const auto w0 = std::chrono::steady_clock::now();
     rec.seed = seed;
     rec.index = i;
-    rec.group = i == flights - 1 ? -1 : flown[std::size_t(i % group_count)];
+    rec.group = i == flights - 1 ? -1 : flown_groups[std::size_t(i % group_count)];
     if (!rec.control())
       rec.injections = draw_stacked_injections(groups[std::size_t(rec.group)], i / group_count, seed, period_s, app);
     FlightResult result;

@@ -37,6 +37,9 @@ struct StackedCampaignSettings {
   std::function<void()> on_flight_done;     // progress (called from the workers), may be empty
   // Indices into stacked_groups() to fly (the tests' short runs); empty: all.
   std::vector<int> only_groups;
+  // The flights this run flies, by seed and index in it (a shard's,
+  // docs/closed-loop.md, "Sharding and merging"); empty: every flight.
+  std::function<bool(std::uint32_t seed, int index)> flies;
 };
 
 struct StackedFlightRecord {
@@ -61,8 +64,10 @@ std::vector<FaultInjection> draw_stacked_injections(const StackedGroup& group, i
 // " "-separated, in the --fault syntax: "camera_stall@1.234:0.800 nan_state@...".
 std::string describe_injections(const std::vector<FaultInjection>& injections);
 
-// Flies one seed: flights_per_group per group and the control flight,
-// appended to `records` in order. Answers the wall time.
+// A seed's flights: flights_per_group per group flown and the control flight (the last).
+int stacked_flights_per_seed(const StackedCampaignSettings& settings);
+// Flies one seed: flights_per_group per group and the control flight (those
+// settings.flies takes), appended to `records` in order. Answers the wall time.
 double run_stacked_campaign_seed(const StackedCampaignSettings& settings, std::uint32_t seed,
                                  std::vector<StackedFlightRecord>* records);
 
