@@ -2,9 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "host_sim/app/detector_options.hpp"
+#include "host_sim/app/frontal_records.hpp"
+#include "host_sim/app/shard_run.hpp"
+#include "host_sim/app/shard_values.hpp"
 #include "host_sim/replay/output_files.hpp"
 #include "host_sim/replay/progress_meter.hpp"
 #include "host_sim/replay/replay.hpp"
@@ -14,6 +18,7 @@ namespace loom::host {
 namespace {
 
 struct ClipJob {
+  int job = 0;  // its index in the run's clips
   int seed_slot = 0;
   FrontalClip clip;
   std::string dir;
@@ -36,6 +41,7 @@ std::vector<ClipJob> plan_jobs(const FrontalEvalOptions& options, long long* fra
     for (int k = 0; k < kFrontalClipKindCount; ++k) {
       for (int i = 0; i < options.clips_per_kind; ++i) {
         ClipJob job;
+        job.job = int(jobs.size());
         job.seed_slot = s;
         job.clip = draw_frontal_clip(static_cast<FrontalClipKind>(k), i, std::uint64_t(seed), options.set);
         job.dir = options.out_dir + "/seed_" + std::to_string(seed) + "/" + clip_name(job.clip);
@@ -106,7 +112,9 @@ void print_seed(std::FILE* out, int seed, const FrontalFigures& f) {
                f.nonapproach_clips, f.nonapproach_frames, f.nonapproach_flags, f.nonapproach_flags_per_1000());
 }
 
-void print_report(std::FILE* out, const FrontalEvalOptions& options, const FrontalEvalResult& r) {
+}  // namespace
+
+void print_frontal_eval_report(std::FILE* out, const FrontalEvalOptions& options, const FrontalEvalResult& r) {
   std::fprintf(out,
                "frontal-eval: %d seeds from %d, %d clips per kind, %dx%d at %g Hz (%.0f %% at %g Hz), textures %s\n",
                options.seeds, options.first_seed, options.clips_per_kind, options.set.width_px, options.set.height_px,
@@ -137,10 +145,9 @@ void print_report(std::FILE* out, const FrontalEvalOptions& options, const Front
                m.worst_nonapproach_seed);
   std::fprintf(out, "frames %lld in %.1f s (%.0f frames/s rendered and replayed, %d jobs)\n", r.frames, r.wall_s,
                r.wall_s > 0 ? static_cast<double>(r.frames) / r.wall_s : 0.0, options.jobs);
+  if (!options.note.empty()) std::fprintf(out, "%s\n", options.note.c_str());
   std::fprintf(out, "%s\n", frontal_eval_line(m).c_str());
 }
-
-}  // namespace
 
 bool run_frontal_eval(const FrontalEvalOptions& options, FrontalEvalResult* result, std::FILE* report,
                       std::string* error) {
@@ -148,54 +155,62 @@ bool run_frontal_eval(const FrontalEvalOptions& options, FrontalEvalResult* resu
     return fail(error, "need --seeds >= 1, --clips-per-kind >= 1 and --out");
   const auto start = std::chrono::steady_clock::now();
   *result = FrontalEvalResult{};
-  std::vector<ClipJob> jobs = plan_jobs(options, &result->frames);
+  long long all_frames = 0;
+  std::vector<ClipJob> jobs = plan_jobs(options, &all_frames);
+  // The clips of this run's shard (all without --shard); the draws are the whole set's.
+  jobs.erase(std::remove_if(jobs.begin(), jobs.end(), [&](const ClipJob& j) { return !options.shard.owns(j.job); }),
+             jobs.end());
   ProgressMeter progress("frontal-eval", "clips", long(jobs.size()), stderr, options.progress, 0.0);
   run_jobs(int(jobs.size()), options.jobs, [&](int j) {
     ClipJob& job = jobs[std::size_t(j)];
     if (!run_job(options, &job) && job.error.empty()) job.error = "failed";
     if (!job.error.empty()) job.error = job.dir + ": " + job.error;
   }, &progress);
+  std::vector<std::vector<const ClipJob*>> by_seed(static_cast<std::size_t>(options.seeds));
+  std::vector<FrontalClipRecord> records;
   for (const ClipJob& job : jobs) {
     if (!job.error.empty()) return fail(error, job.error);
-  }
-  result->clips.assign(static_cast<std::size_t>(options.seeds), {});
-  std::vector<std::vector<const ClipJob*>> by_seed(static_cast<std::size_t>(options.seeds));
-  for (const ClipJob& job : jobs) {
-    result->clips[static_cast<std::size_t>(job.seed_slot)].push_back(job.score);
+    records.push_back(FrontalClipRecord{job.job, job.seed_slot, job.frames, job.score});
     by_seed[static_cast<std::size_t>(job.seed_slot)].push_back(&job);
   }
+  frontal_result_of(options, records, result);
+  result->records = std::move(records);
   for (int s = 0; s < options.seeds; ++s) {
-    result->seeds.push_back(options.first_seed + s);
-    result->per_seed.push_back(frontal_figures(result->clips[static_cast<std::size_t>(s)]));
     const std::string path = options.out_dir + "/seed_" + std::to_string(options.first_seed + s) + "/clips.csv";
-    if (!write_clips_csv(path, by_seed[static_cast<std::size_t>(s)], error)) return false;
+    if (!make_folders(options.out_dir + "/seed_" + std::to_string(options.first_seed + s), error) ||
+        !write_clips_csv(path, by_seed[static_cast<std::size_t>(s)], error))
+      return false;
   }
-  result->summary = summarise_seeds(result->per_seed, result->seeds);
   result->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (report != nullptr) print_report(report, options, *result);
-  return write_file(options.out_dir + "/frontal_eval.txt", [&](std::FILE* f) { print_report(f, options, *result); },
-                    error);
+  if (report != nullptr) print_frontal_eval_report(report, options, *result);
+  return write_file(options.out_dir + "/frontal_eval.txt",
+                    [&](std::FILE* f) { print_frontal_eval_report(f, options, *result); }, error);
 }
 
-int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir) {
-  // README.md's command list.
-  static constexpr OptionSpec kOwn[] = {
-      int_option("--seeds", 1, 10000, "seeds", "seeds to render"),
-      int_option("--seed", 0, 2147483647.0, "", "first seed"),
-      text_option("--out", "the output folder"),
-      int_option("--clips-per-kind", 1, 10000, "clips", "clips per kind and seed"),
-      int_option("--width", 64, 1280, "px", "image width"),
-      int_option("--height", 48, 960, "px", "image height"),
-      real_option("--fps", 2, 1000, "Hz", "frame rate (half of the clips at half of it)"),
-      text_option("--data", "the data folder"),
-      int_option("--jobs", 1, 256, "jobs", "parallel jobs"),
-      flag_option("--keep-frames", "keep the rendered frames"),
-      flag_option("--no-progress", "no progress line"),
-      flag_option("--with-motion", "run the moving-object tasks too"),
-      real_option("--latency-error-ms", -500, 500, "ms", "the telemetry's latency mis-set by this much"),
-  };
+namespace {
+
+// README.md's command list.
+constexpr OptionSpec kOwn[] = {
+    int_option("--seeds", 1, 10000, "seeds", "seeds to render"),
+    int_option("--seed", 0, 2147483647.0, "", "first seed"),
+    text_option("--out", "the output folder"),
+    int_option("--clips-per-kind", 1, 10000, "clips", "clips per kind and seed"),
+    int_option("--width", 64, 1280, "px", "image width"),
+    int_option("--height", 48, 960, "px", "image height"),
+    real_option("--fps", 2, 1000, "Hz", "frame rate (half of the clips at half of it)"),
+    text_option("--data", "the data folder"),
+    int_option("--jobs", 1, 256, "jobs", "parallel jobs"),
+    flag_option("--keep-frames", "keep the rendered frames"),
+    flag_option("--no-progress", "no progress line"),
+    flag_option("--with-motion", "run the moving-object tasks too"),
+    real_option("--latency-error-ms", -500, 500, "ms", "the telemetry's latency mis-set by this much"),
+    kShardOption,
+};
+
+// 0 when the command line can run, else its status (the reason said).
+int read_options(const CliArgs& args, const char* default_data_dir, FrontalEvalOptions* options) {
   const std::string unknown = args.check({kOwn, kDetectorOptions});
-  FrontalEvalOptions o;
+  FrontalEvalOptions& o = *options;
   o.out_dir = args.get("--out", "");
   o.seeds = args.get_int("--seeds", o.seeds);
   o.first_seed = args.get_int("--seed", o.first_seed);
@@ -214,9 +229,85 @@ int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir) 
   else if (o.out_dir.empty()) error = "--out OUT is required";
   if (!error.empty() || !detector_config_from_args(args, &o.detector, &error))
     return command_error("frontal-eval", error, 2);
+  return start_shard_run(args, "frontal-eval", o.out_dir, &o.shard);
+}
+
+// The run's clips: seeds x kinds x clips per kind.
+long long clip_count(const FrontalEvalOptions& o) {
+  return static_cast<long long>(o.seeds) * kFrontalClipKindCount * o.clips_per_kind;
+}
+
+// The clip (its job index) of a clips.csv row of seed slot `slot`: its name, KIND_II.
+bool clip_row_job(const FrontalEvalOptions& o, int slot, const std::string& row, long long* job) {
+  const std::string name = row.substr(0, row.find(','));
+  const std::size_t underscore = name.rfind('_');
+  long long index = -1;
+  if (underscore == std::string::npos || !read_integer(name.substr(underscore + 1), &index) || index < 0 ||
+      index >= o.clips_per_kind)
+    return false;
+  for (int k = 0; k < kFrontalClipKindCount; ++k)
+    if (name.substr(0, underscore) == to_string(static_cast<FrontalClipKind>(k))) {
+      *job = frontal_job_index(o, slot, static_cast<FrontalClipKind>(k), int(index));
+      return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir) {
+  FrontalEvalOptions o;
+  if (const int status = read_options(args, default_data_dir, &o)) return status;
+  const bool sharded = args.has(kShardOption.name);
+  if (sharded) o.note = shard_note(o.shard, clip_count(o), "clips");
+  std::string error;
   if (!claim_output_folder(o.out_dir, &error)) return command_error("frontal-eval", error, 1);
   FrontalEvalResult result;
-  if (!run_frontal_eval(o, &result, stdout, &error)) return command_error("frontal-eval", error, 1);
+  // A shard's records and manifest last, for merge.
+  if (!run_frontal_eval(o, &result, stdout, &error) ||
+      (sharded && !write_text_file(o.out_dir + "/" + kFrontalRecordsName, frontal_records_csv(result.records), &error)) ||
+      !finish_shard_run(args, "frontal-eval", o.out_dir, o.shard,
+                        ShardRunFacts{clip_count(o), o.set.textures_dir, o.jobs, {result.wall_s}}, &error))
+    return command_error("frontal-eval", error, 1);
+  return 0;
+}
+
+int merge_frontal_eval_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir) {
+  // The run's options from the shards' command line, the textures they used, the host's jobs summed.
+  std::vector<std::string> options = shards.front().manifest.options;
+  options.push_back("--out " + out_dir);
+  const StoredCommandLine line("frontal-eval", options);
+  FrontalEvalOptions o;
+  if (const int status = read_options(line.args(), "", &o)) return status;
+  o.set.textures_dir = shards.front().manifest.textures;
+  o.jobs = summed_jobs(shards);
+  o.note = merge_note(shards, "the time and the frames per second");
+  std::string records_csv, error;
+  std::vector<FrontalClipRecord> records;
+  if (!merge_shard_csv_text(csv_parts(shards, kFrontalRecordsName), clip_count(o), first_field_item, &records_csv,
+                            &error) ||
+      !read_frontal_records(records_csv, clip_count(o), &records, &error))
+    return command_error("merge", error, 1);
+  // Each seed's clips.csv by clip; the clips' folders copied.
+  for (int s = 0; s < o.seeds; ++s) {
+    const std::string name = "seed_" + std::to_string(o.first_seed + s) + "/clips.csv";
+    const CsvRowItem job_of = [&o, s](const std::string& row, long long* job) { return clip_row_job(o, s, row, job); };
+    if (!make_folders(out_dir + "/seed_" + std::to_string(o.first_seed + s), &error) ||
+        !merge_shard_csvs(csv_parts(shards, name), clip_count(o), job_of, out_dir + "/" + name, &error))
+      return command_error("merge", error, 1);
+  }
+  const auto handled = [](const std::string& p) {
+    return p == "frontal_eval.txt" || p == kFrontalRecordsName ||
+           (p.compare(0, 5, "seed_") == 0 && p.find('/') == p.rfind('/') && p.size() > 10 &&
+            p.compare(p.size() - 10, 10, "/clips.csv") == 0);
+  };
+  if (!copy_unclaimed_files(shards, handled, out_dir, &error)) return command_error("merge", error, 1);
+  FrontalEvalResult result;
+  result.wall_s = longest_wall_s(shards).empty() ? 0.0 : longest_wall_s(shards).front();
+  frontal_result_of(o, records, &result);
+  if (!print_report(out_dir + "/frontal_eval.txt", [&](std::FILE* f) { print_frontal_eval_report(f, o, result); },
+                    &error))
+    return command_error("merge", error, 1);
   return 0;
 }
 

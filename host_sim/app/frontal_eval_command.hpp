@@ -13,6 +13,8 @@
 #include "algo/expansion/expansion_detector_config.hpp"
 #include "firmware/app_config.hpp"
 #include "host_sim/app/cli_args.hpp"
+#include "host_sim/app/shard_merge.hpp"
+#include "host_sim/app/shard_spec.hpp"
 #include "host_sim/render/frontal_clip.hpp"
 #include "host_sim/scoring/frontal_score.hpp"
 
@@ -38,6 +40,18 @@ struct FrontalEvalOptions {
   // frontal result; --with-motion runs them (the flight configuration).
   bool motion_enabled = false;
   double telemetry_latency_error_s = 0.0;  // ReplayOptions::telemetry_latency_error_s
+  // The clips this run renders and scores: clip j (seeds, then kinds, then
+  // clips) is shard (j mod N) + 1's (docs/closed-loop.md, "Sharding and merging").
+  ShardSpec shard;
+  std::string note;  // a line the report carries before its last (a shard's, a merge's); "" none
+};
+
+// What one clip adds to the figures (frontal_records.hpp).
+struct FrontalClipRecord {
+  int job = 0;        // the clip's index in the run: seeds, then kinds, then clips
+  int seed_slot = 0;  // 0 for --seed S, 1 for S + 1, ...
+  int frames = 0;     // captures written (not dropped)
+  ClipScore score;
 };
 
 struct FrontalEvalResult {
@@ -47,14 +61,23 @@ struct FrontalEvalResult {
   FrontalSeedSummary summary;
   long long frames = 0;  // frames replayed
   double wall_s = 0.0;
+  std::vector<FrontalClipRecord> records;  // the clips run, in job order
 };
 
-// Renders, replays and scores every clip; writes OUT/seed_S/clips.csv and
-// OUT/frontal_eval.txt and prints the report to `report` (nullptr: none).
-// False with a reason when a clip cannot be rendered, replayed or scored.
+// Renders, replays and scores every clip of options.shard; writes
+// OUT/seed_S/clips.csv and OUT/frontal_eval.txt and prints the report to
+// `report` (nullptr: none). False with a reason when a clip cannot be
+// rendered, replayed or scored.
 bool run_frontal_eval(const FrontalEvalOptions& options, FrontalEvalResult* result, std::FILE* report,
                       std::string* error);
+// The report: the set, the window, each seed's figures, their mean and worst, the time, options.note, the last line.
+void print_frontal_eval_report(std::FILE* out, const FrontalEvalOptions& options, const FrontalEvalResult& result);
 
 int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir);
+// `loom_sim merge` of frontal-eval shards (`--shard K/N`, docs/closed-loop.md,
+// "Sharding and merging"): each seed's clips.csv merged, the clips' folders
+// copied, the report printed from the shards' records into frontal_eval.txt.
+// 0, or 1 with the reason said when a file cannot be merged.
+int merge_frontal_eval_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir);
 
 }  // namespace loom::host

@@ -8,6 +8,7 @@
 #include "host_sim/app/campaign_command.hpp"
 #include "host_sim/app/encounters_command.hpp"
 #include "host_sim/app/fault_campaign_command.hpp"
+#include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/shard_merge.hpp"
 #include "host_sim/replay/output_files.hpp"
 
@@ -26,6 +27,7 @@ constexpr Merger kMergers[] = {
     {"campaign", merge_campaign_shards},
     {"encounters", merge_encounter_shards},
     {"fault-campaign", merge_fault_campaign_shards},
+    {"frontal-eval", merge_frontal_eval_shards},
 };
 
 std::string real_path(const std::string& path) {
@@ -75,7 +77,7 @@ int run_merge_command(const CliArgs& args) {
     if (shards.front().manifest.command == m.command) merger = &m;
   if (merger == nullptr)
     return command_error("merge", shards.front().dir + ": command '" + shards.front().manifest.command +
-                                      "' has no merge (campaign, encounters, fault-campaign)",
+                                      "' has no merge (campaign, encounters, fault-campaign, frontal-eval)",
                          1);
   if (!claim_output_folder(out_dir, &error)) return command_error("merge", error, 1);
   const std::string why = overlap(out_dir, shards);
