@@ -1,11 +1,19 @@
 // --shard K/N (host_sim/app/shard_spec.hpp, docs/closed-loop.md, "Sharding
 // and merging"): the parser takes K/N with 1 <= K <= N and nothing else,
-// and every item belongs to exactly one shard.
+// every item belongs to exactly one shard, each command that takes the
+// option refuses a bad value as a usage error (2) before any work, and so
+// does merge its own command line.
 #include <doctest/doctest.h>
 
 #include <string>
 #include <vector>
 
+#include "host_sim/app/campaign_command.hpp"
+#include "host_sim/app/encounters_command.hpp"
+#include "host_sim/app/fault_campaign_command.hpp"
+#include "host_sim/app/frontal_eval_command.hpp"
+#include "host_sim/app/merge_command.hpp"
+#include "host_sim/app/shard_manifest.hpp"
 #include "host_sim/app/shard_spec.hpp"
 
 namespace {
@@ -18,6 +26,18 @@ bool parses(const std::string& text, ShardSpec* spec = nullptr) {
   const bool ok = parse_shard_spec(text, &s).empty();
   if (spec != nullptr) *spec = s;
   return ok;
+}
+
+// The exit status of a command given these options (its entry point, as loom_sim's main calls it).
+int run(const char* command, const std::vector<std::string>& options) {
+  const loom::host::StoredCommandLine line(command, options);
+  const loom::host::CliArgs args = line.args();
+  const std::string c = command;
+  if (c == "campaign") return loom::host::run_campaign_command(args, "");
+  if (c == "encounters") return loom::host::run_encounters_command(args, "");
+  if (c == "fault-campaign") return loom::host::run_fault_campaign_command(args, "");
+  if (c == "merge") return loom::host::run_merge_command(args);
+  return loom::host::run_frontal_eval_command(args, "");
 }
 
 }  // namespace
@@ -68,4 +88,35 @@ TEST_CASE("shard spec: every item belongs to exactly one shard, round robin") {
   CHECK(ShardSpec{3, 4}.owned_of(2) == 0);
   CHECK(ShardSpec{2, 4}.owned_of(120) == 30);
   CHECK_FALSE(ShardSpec{1, 4}.owns(-4));
+}
+
+TEST_CASE("shard spec: the four commands refuse a bad --shard with status 2 before any work") {
+  const std::string out = "/dev/null/loom-unwritable";  // nothing could be written: no work can start
+  for (const char* bad : {"0/4", "5/4", "x", "2/0"}) {
+    CHECK(run("campaign", {"--flights 2", "--out " + out, std::string("--shard ") + bad}) == 2);
+    CHECK(run("encounters", {"--n 2", "--out " + out, std::string("--shard ") + bad}) == 2);
+    CHECK(run("fault-campaign", {"--injections 1", "--seed 1", "--out " + out, std::string("--shard ") + bad}) == 2);
+    CHECK(run("frontal-eval", {"--seeds 1", "--out " + out, std::string("--shard ") + bad}) == 2);
+  }
+  // A shard's output is for merge: it needs a folder.
+  CHECK(run("fault-campaign", {"--injections 1", "--seed 1", "--shard 1/2"}) == 2);
+  // And the options that would make its share mean something else.
+  CHECK(run("encounters", {"--n 2", "--out " + out, "--only 1", "--shard 1/2"}) == 2);
+  CHECK(run("campaign", {"--print-flight 1", "--shard 1/2"}) == 2);
+  // The control: a good value gets past the check, to the unwritable folder (1).
+  CHECK(run("campaign", {"--flights 2", "--out " + out, "--shard 1/2"}) == 1);
+}
+
+TEST_CASE("shard spec: merge refuses its own bad command line (2) and folders that are no shards (1)") {
+  CHECK(run("merge", {}) == 2);
+  CHECK(run("merge", {"--out"}) == 2);                // --out without its folder
+  CHECK(run("merge", {"--out /tmp/loom-never"}) == 2);  // no shard folders
+  CHECK(run("merge", {"--outt /tmp/loom-never", "--x y"}) == 2);
+  CHECK(run("merge", {"--out /tmp/loom-never", "--out /tmp/loom-never2"}) == 2);
+  // Operands that are not shard folders: refused, nothing written.
+  const loom::host::StoredCommandLine line("merge", {"--out /tmp/loom-merge-never", "/nonexistent-shard"});
+  CHECK(loom::host::run_merge_command(line.args()) == 1);
+  std::FILE* f = std::fopen("/tmp/loom-merge-never", "r");
+  CHECK(f == nullptr);
+  if (f != nullptr) std::fclose(f);
 }
