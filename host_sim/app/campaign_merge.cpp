@@ -37,11 +37,8 @@ bool copy_plots(const std::vector<ShardFolder>& shards, const CampaignTotals& to
 int merge_campaign_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir) {
   CampaignTotals totals;
   std::string error;
-  for (const ShardFolder& s : shards) {
-    CampaignTotals t;
-    if (!read_campaign_totals(s.dir + "/" + kCampaignTotalsName, &t, &error)) return command_error("merge", error, 1);
-    add_totals(t, &totals);
-  }
+  if (!sum_shard_totals(shards, kCampaignTotalsName, read_campaign_totals, &totals, &error))
+    return command_error("merge", error, 1);
   const auto handled = [](const std::string& path) {
     return path == "flights.csv" || path == "obstacles.csv" || path == "summary.txt" || path == kCampaignTotalsName ||
            starts_with(path, "flights/") || starts_with(path, kPlotPrefix[0]) || starts_with(path, kPlotPrefix[1]);

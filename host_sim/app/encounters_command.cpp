@@ -226,18 +226,13 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
 
 int merge_encounter_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir) {
   // The run's settings from its options, as the shards read them.
-  std::vector<std::string> options = shards.front().manifest.options;
-  options.push_back("--out " + out_dir);
-  const StoredCommandLine line("encounters", options);
+  const StoredCommandLine line("encounters", run_options(shards, out_dir));
   Settings settings;
   if (const int status = read_settings(line.args(), "", &settings)) return status;
   EncounterTotals totals;
   std::string error;
-  for (const ShardFolder& s : shards) {
-    EncounterTotals t;
-    if (!read_encounter_totals(s.dir + "/" + kEncounterTotalsName, &t, &error)) return command_error("merge", error, 1);
-    add_totals(t, &totals);
-  }
+  if (!sum_shard_totals(shards, kEncounterTotalsName, read_encounter_totals, &totals, &error))
+    return command_error("merge", error, 1);
   // encounters.csv merged; the plots (the shard with encounter 0) and the event logs copied.
   if (!merge_indexed_csv(shards, "encounters.csv", out_dir, &error) ||
       !copy_unclaimed_files(

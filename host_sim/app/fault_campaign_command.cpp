@@ -155,7 +155,7 @@ int run_fault_campaign_command(const CliArgs& args, const std::string& default_d
 
 int merge_fault_campaign_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir) {
   // The run's settings from its options, as the shards read them; the host's jobs summed.
-  const StoredCommandLine line("fault-campaign", shards.front().manifest.options);
+  const StoredCommandLine line("fault-campaign", run_options(shards, out_dir));
   FaultCommand c;
   if (const int status = read_command(line.args(), "", &c)) return status;
   c.single.jobs = c.stacked_settings.jobs = summed_jobs(shards);

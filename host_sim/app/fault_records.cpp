@@ -35,54 +35,40 @@ std::string verdicts_text(const std::vector<StackedFaultVerdict>& verdicts) {
   return text;
 }
 
-// The ';'-separated parts of `text`, each of `fields` ':'-separated fields.
-bool read_parts(const std::string& text, std::size_t fields, std::vector<FieldReader>* parts) {
-  parts->clear();
-  if (text.empty()) return true;
-  std::size_t start = 0;
-  for (;;) {
+// The ';'-separated parts of `text` (none when it is empty), each of
+// `fields` ':'-separated fields, read by `one`.
+template <typename T>
+bool read_list(const std::string& text, std::size_t fields, bool (*one)(FieldReader*, T*), std::vector<T>* out) {
+  out->clear();
+  for (std::size_t start = 0; start < text.size();) {
     const std::size_t end = text.find(';', start);
     std::string part = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     for (char& c : part) c = c == ':' ? ',' : c;
-    parts->emplace_back(part, fields);
-    if (end == std::string::npos) return true;
+    FieldReader f(part, fields);
+    T item;
+    if (!one(&f, &item) || !f.ok()) return false;
+    out->push_back(item);
+    if (end == std::string::npos) break;
     start = end + 1;
   }
-}
-
-bool read_injections(const std::string& text, std::vector<FaultInjection>* out) {
-  std::vector<FieldReader> parts;
-  read_parts(text, 3, &parts);
-  out->clear();
-  for (FieldReader& p : parts) {
-    FaultInjection f;
-    int kind = 0;
-    p.integer(0, kInjectedFaultCount - 1, &kind);
-    f.kind = static_cast<InjectedFault>(kind);
-    p.real(&f.onset_s);
-    p.real(&f.duration_s);
-    if (!p.ok()) return false;
-    out->push_back(f);
-  }
   return true;
 }
 
-bool read_verdicts(const std::string& text, std::vector<StackedFaultVerdict>* out) {
-  std::vector<FieldReader> parts;
-  read_parts(text, 6, &parts);
-  out->clear();
-  for (FieldReader& p : parts) {
-    StackedFaultVerdict v;
-    p.integer(0, 1 << 30, &v.runs);
-    p.integer(0, 1 << 30, &v.judged_runs);
-    p.integer(0, 1 << 30, &v.reached_runs);
-    p.real(&v.worst_onset_s);
-    p.real(&v.worst_time_s);
-    p.real(&v.worst_bound_s);
-    if (!p.ok()) return false;
-    out->push_back(v);
-  }
-  return true;
+bool read_injection(FieldReader* f, FaultInjection* out) {
+  int kind = 0;
+  f->integer(0, kInjectedFaultCount - 1, &kind);
+  out->kind = static_cast<InjectedFault>(kind);
+  f->real(&out->onset_s);
+  return f->real(&out->duration_s);
+}
+
+bool read_verdict(FieldReader* f, StackedFaultVerdict* v) {
+  f->integer(0, 1 << 30, &v->runs);
+  f->integer(0, 1 << 30, &v->judged_runs);
+  f->integer(0, 1 << 30, &v->reached_runs);
+  f->real(&v->worst_onset_s);
+  f->real(&v->worst_time_s);
+  return f->real(&v->worst_bound_s);
 }
 
 bool read_bits(FieldReader* f, std::uint32_t* bits) {
@@ -173,8 +159,8 @@ bool read_stacked_record(const std::string& row, StackedFlightRecord* r) {
   f.text(&verdicts);
   f.text(&r->error);
   const int groups = static_cast<int>(stacked_groups().size());
-  return f.ok() && seed >= 0 && seed <= 0xffffffffll && r->group < groups && read_injections(injections, &r->injections) &&
-         read_verdicts(verdicts, &v.faults);
+  return f.ok() && seed >= 0 && seed <= 0xffffffffll && r->group < groups &&
+         read_list(injections, 3, read_injection, &r->injections) && read_list(verdicts, 6, read_verdict, &v.faults);
 }
 
 bool read_fault_records(const std::string& csv, long long items, std::vector<FaultFlightRecord>* records,

@@ -274,9 +274,7 @@ int run_frontal_eval_command(const CliArgs& args, const char* default_data_dir) 
 
 int merge_frontal_eval_shards(const std::vector<ShardFolder>& shards, const std::string& out_dir) {
   // The run's options from the shards' command line, the textures they used, the host's jobs summed.
-  std::vector<std::string> options = shards.front().manifest.options;
-  options.push_back("--out " + out_dir);
-  const StoredCommandLine line("frontal-eval", options);
+  const StoredCommandLine line("frontal-eval", run_options(shards, out_dir));
   FrontalEvalOptions o;
   if (const int status = read_options(line.args(), "", &o)) return status;
   o.set.textures_dir = shards.front().manifest.textures;

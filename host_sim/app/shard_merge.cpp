@@ -73,6 +73,12 @@ bool read_shard_set(const std::vector<std::string>& dirs, std::vector<ShardFolde
   return true;
 }
 
+std::vector<std::string> run_options(const std::vector<ShardFolder>& shards, const std::string& out_dir) {
+  std::vector<std::string> options = shards.front().manifest.options;
+  options.push_back("--out " + out_dir);
+  return options;
+}
+
 std::vector<CsvShardPart> csv_parts(const std::vector<ShardFolder>& shards, const std::string& name) {
   std::vector<CsvShardPart> parts;
   for (const ShardFolder& s : shards) parts.push_back(CsvShardPart{s.dir + "/" + name, s.manifest.shard});

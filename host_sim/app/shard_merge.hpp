@@ -23,6 +23,23 @@ struct ShardFolder {
 // False with the reason (naming the folders).
 bool read_shard_set(const std::vector<std::string>& dirs, std::vector<ShardFolder>* shards, std::string* error);
 
+// The run's options as its shards recorded them, with --out out_dir: the
+// command line to read the run's settings from with the command's own parser.
+std::vector<std::string> run_options(const std::vector<ShardFolder>& shards, const std::string& out_dir);
+
+// Every shard's totals file `name`, read by `read` and added up by the
+// totals' add_totals (campaign_report.hpp, encounter_report.hpp).
+template <typename Totals>
+bool sum_shard_totals(const std::vector<ShardFolder>& shards, const std::string& name,
+                      bool (*read)(const std::string&, Totals*, std::string*), Totals* sum, std::string* error) {
+  for (const ShardFolder& s : shards) {
+    Totals t;
+    if (!read(s.dir + "/" + name, &t, error)) return false;
+    add_totals(t, sum);
+  }
+  return true;
+}
+
 // The file `name` of every shard, for merge_shard_csvs.
 std::vector<CsvShardPart> csv_parts(const std::vector<ShardFolder>& shards, const std::string& name);
 // merge_shard_csvs of `name` from every shard into out_dir/name, rows by their first field.

@@ -106,13 +106,18 @@ bool campaign_host_line(const std::string& l, bool* in_block) {
   return *in_block || l.rfind("merged by loom_sim merge", 0) == 0 || l.rfind("flights=", 0) == 0;
 }
 
+// True, saying so, in a reduced run (qemu, sanitizers, LOOM_REDUCED_RUN):
+// the host build runs the flights.
+bool reduced_run(const char* work) {
+  if (!loom::test::reduced_data_run()) return false;
+  MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): skipped, " << work << "; the host build runs it");
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("shard merge: a campaign as 4 shards merges into the campaign, byte for byte but its host timings") {
-  if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): skipped, 16 closed-loop flights; the host build runs it");
-    return;
-  }
+  if (reduced_run("16 closed-loop flights")) return;
   loom::test::TempFolder root;
   REQUIRE(root.ok());
   // 8 flights at 5 Hz: both environments, straight and hover flights, the plotted ones in different shards.
@@ -155,10 +160,7 @@ TEST_CASE("shard merge: a campaign as 4 shards merges into the campaign, byte fo
 }
 
 TEST_CASE("shard merge: a fault campaign as 3 shards merges into the campaign but its wall times") {
-  if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): skipped, 24 fault flights; the host build runs it");
-    return;
-  }
+  if (reduced_run("24 fault flights")) return;
   loom::test::TempFolder root;
   REQUIRE(root.ok());
   const std::vector<std::string> shards = {root.file("B1"), root.file("B2"), root.file("B3")};
@@ -181,10 +183,7 @@ TEST_CASE("shard merge: a fault campaign as 3 shards merges into the campaign bu
 }
 
 TEST_CASE("shard merge: a frontal evaluation as 4 shards merges into the evaluation but its time") {
-  if (loom::test::reduced_data_run()) {
-    MESSAGE("reduced run (qemu, sanitizers or LOOM_REDUCED_RUN): skipped, 12 rendered clips replayed; the host build runs it");
-    return;
-  }
+  if (reduced_run("12 rendered clips replayed")) return;
   loom::test::TempFolder root;
   REQUIRE(root.ok());
   const std::vector<std::string> shards = {root.file("B1"), root.file("B2"), root.file("B3"), root.file("B4")};

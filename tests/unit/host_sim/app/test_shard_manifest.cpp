@@ -13,6 +13,7 @@
 
 #include "host_sim/app/shard_manifest.hpp"
 #include "host_sim/app/shard_merge.hpp"
+#include "tests/support/folder_files.hpp"
 #include "tests/support/temp_folder.hpp"
 
 namespace {
@@ -33,20 +34,13 @@ ShardManifest manifest_of(int k, int n) {
   return m;
 }
 
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  REQUIRE(f != nullptr);
-  std::fwrite(bytes.data(), 1, bytes.size(), f);
-  std::fclose(f);
-}
-
 // A shard folder dir/<name> with two files and its manifest.
 std::string make_shard(const TempFolder& root, const std::string& name, const ShardManifest& m) {
   const std::string dir = root.file(name);
   ::mkdir(dir.c_str(), 0755);
   ::mkdir((dir + "/sub").c_str(), 0755);
-  write_bytes(dir + "/a.csv", "flight,x\n0,1\n");
-  write_bytes(dir + "/sub/b.txt", "hello shard\n");
+  REQUIRE(loom::test::write_bytes(dir + "/a.csv", "flight,x\n0,1\n"));
+  REQUIRE(loom::test::write_bytes(dir + "/sub/b.txt", "hello shard\n"));
   std::string error;
   REQUIRE_MESSAGE(loom::host::write_shard_manifest(dir, m, &error), error);
   return dir;
@@ -56,15 +50,6 @@ std::string read_set(const std::vector<std::string>& dirs) {
   std::vector<ShardFolder> shards;
   std::string error;
   return loom::host::read_shard_set(dirs, &shards, &error) ? "" : error;
-}
-
-std::string read_bytes(const std::string& path) {
-  std::string bytes;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return bytes;
-  for (int c = std::fgetc(f); c != EOF; c = std::fgetc(f)) bytes.push_back(char(c));
-  std::fclose(f);
-  return bytes;
 }
 
 }  // namespace
@@ -99,16 +84,16 @@ TEST_CASE("shard manifest: a truncated, changed, missing or added file is refuse
   std::string error;
   REQUIRE(loom::host::read_shard_manifest(dir, &m, &error));
   const std::string a = dir + "/a.csv";
-  const std::string original = read_bytes(a);
-  write_bytes(a, original.substr(0, original.size() - 3));
+  const std::string original = loom::test::file_bytes(a);
+  REQUIRE(loom::test::write_bytes(a, original.substr(0, original.size() - 3)));
   CHECK_FALSE(loom::host::verify_shard_files(dir, m, &error));
   CHECK(error.find("a.csv: 10 bytes, its manifest says 13 (truncated") != std::string::npos);
-  write_bytes(a, "flight,x\n0,2\n");  // the same size
+  REQUIRE(loom::test::write_bytes(a, "flight,x\n0,2\n"));  // the same size
   CHECK_FALSE(loom::host::verify_shard_files(dir, m, &error));
   CHECK(error.find("a.csv: changed since the run") != std::string::npos);
-  write_bytes(a, original);
+  REQUIRE(loom::test::write_bytes(a, original));
   CHECK(loom::host::verify_shard_files(dir, m, &error));
-  write_bytes(dir + "/sub/extra.csv", "x\n");
+  REQUIRE(loom::test::write_bytes(dir + "/sub/extra.csv", "x\n"));
   CHECK_FALSE(loom::host::verify_shard_files(dir, m, &error));
   CHECK(error.find("sub/extra.csv: not in the folder's manifest") != std::string::npos);
   ::unlink((dir + "/sub/extra.csv").c_str());
@@ -122,22 +107,22 @@ TEST_CASE("shard manifest: a damaged, truncated or foreign manifest is refused")
   REQUIRE(root.ok());
   const std::string dir = make_shard(root, "s1", manifest_of(1, 2));
   const std::string path = dir + "/shard.manifest";
-  const std::string good = read_bytes(path);
+  const std::string good = loom::test::file_bytes(path);
   ShardManifest m;
   std::string error;
   std::string damaged = good;
   damaged[damaged.find("--seed 7") + 7] = '8';  // another seed, the checksum line kept
-  write_bytes(path, damaged);
+  REQUIRE(loom::test::write_bytes(path, damaged));
   CHECK_FALSE(loom::host::read_shard_manifest(dir, &m, &error));
   CHECK(error.find("damaged") != std::string::npos);
-  write_bytes(path, good.substr(0, good.size() / 2));
+  REQUIRE(loom::test::write_bytes(path, good.substr(0, good.size() / 2)));
   CHECK_FALSE(loom::host::read_shard_manifest(dir, &m, &error));
   CHECK(error.find("truncated") != std::string::npos);
-  write_bytes(path, good.substr(0, good.size() - 1));  // the last newline lost
+  REQUIRE(loom::test::write_bytes(path, good.substr(0, good.size() - 1)));  // the last newline lost
   CHECK_FALSE(loom::host::read_shard_manifest(dir, &m, &error));
-  write_bytes(path, std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10));
+  REQUIRE(loom::test::write_bytes(path, std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10)));
   CHECK_FALSE(loom::host::read_shard_manifest(dir, &m, &error));
-  write_bytes(path, "");
+  REQUIRE(loom::test::write_bytes(path, ""));
   CHECK_FALSE(loom::host::read_shard_manifest(dir, &m, &error));
   ::unlink(path.c_str());
   CHECK_FALSE(loom::host::read_shard_manifest(dir, &m, &error));
@@ -171,7 +156,7 @@ TEST_CASE("shard set: every shard of one run once; else refused naming the folde
   other.textures = "";
   CHECK(read_set({s1, make_shard(root, "proc", other), s3}).find("against procedural") != std::string::npos);
   // A shard whose file was cut after its run: refused by the set's check too.
-  write_bytes(s2 + "/a.csv", "flight,x\n");
+  REQUIRE(loom::test::write_bytes(s2 + "/a.csv", "flight,x\n"));
   CHECK(read_set({s1, s2, s3}).find("truncated or changed") != std::string::npos);
 }
 
@@ -185,7 +170,7 @@ TEST_CASE("shard manifest: the options that choose the results, sorted; a shard'
   std::string error;
   CHECK(loom::host::shard_folder_fresh(root.file("new"), &error));
   CHECK(loom::host::shard_folder_fresh(root.path(), &error));  // empty
-  write_bytes(root.file("old.csv"), "x\n");
+  REQUIRE(loom::test::write_bytes(root.file("old.csv"), "x\n"));
   CHECK_FALSE(loom::host::shard_folder_fresh(root.path(), &error));
   CHECK(error.find("is not empty (old.csv)") != std::string::npos);
 }

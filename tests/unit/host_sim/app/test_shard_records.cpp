@@ -14,6 +14,7 @@
 #include "host_sim/app/encounter_report.hpp"
 #include "host_sim/app/fault_records.hpp"
 #include "host_sim/app/frontal_records.hpp"
+#include "tests/support/folder_files.hpp"
 #include "tests/support/temp_folder.hpp"
 
 namespace {
@@ -50,15 +51,6 @@ loom::host::CampaignTotals campaign_totals(int scale) {
   z.app_s = 1.9 * scale;
   z.plotted[0] = {scale == 1 ? 0 : 4, "indoor_flight"};
   return z;
-}
-
-std::string slurp(const std::string& path) {
-  std::string bytes;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return bytes;
-  for (int c = std::fgetc(f); c != EOF; c = std::fgetc(f)) bytes.push_back(char(c));
-  std::fclose(f);
-  return bytes;
 }
 
 }  // namespace
@@ -101,7 +93,7 @@ TEST_CASE("shard records: damaged campaign totals are refused, naming the file")
   REQUIRE(dir.ok());
   std::string error;
   REQUIRE(loom::host::write_campaign_totals(dir.file("t.txt"), campaign_totals(1), &error));
-  const std::string good = slurp(dir.file("t.txt"));
+  const std::string good = loom::test::file_bytes(dir.file("t.txt"));
   loom::host::CampaignTotals z;
   const auto refused = [&](const std::string& bytes, const char* expected) {
     REQUIRE(dir.write("bad.txt", bytes));
