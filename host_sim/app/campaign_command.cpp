@@ -88,8 +88,8 @@ double fly_all(const CampaignSettings& settings, const FlightOptions& options, s
   ProgressMeter progress("campaign", "flights", long(records->size()));
   return run_jobs(int(records->size()), settings.jobs, [&](int k) {
     FlightRecord& rec = (*records)[std::size_t(k)];
-    // The k-th flight of shard K/N; its seed and world come from its index alone.
-    const int i = settings.shard.index - 1 + k * settings.shard.count;
+    // The k-th flight of shard K/N's block; its seed and world come from its index alone.
+    const int i = int(settings.shard.first_of(settings.flights)) + k;
     rec.flight = i;
     const std::string text = campaign_flight_text(i, settings.seed, settings.fps_hz);
     if (!parse_scenario(text, settings.seed + std::uint32_t(i), &rec.scenario, &rec.error)) return;

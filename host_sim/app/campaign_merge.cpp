@@ -22,7 +22,7 @@ bool copy_plots(const std::vector<ShardFolder>& shards, const CampaignTotals& to
     const PlottedFlight& p = totals.plotted[e];
     if (p.flight < 0) continue;
     for (const ShardFolder& s : shards) {
-      if (!s.manifest.shard.owns(p.flight)) continue;
+      if (!s.manifest.shard.owns(p.flight, s.manifest.items)) continue;
       for (const ShardFile& f : s.manifest.files)
         if ((starts_with(f.path, kPlotPrefix[e]) && f.path.find('/') == std::string::npos) ||
             f.path == "flights/" + p.name + ".scn")

@@ -184,14 +184,13 @@ int run_encounters_command(const CliArgs& args, const char* default_data_dir) {
   }
   EncounterSpec spec;
   spec.interim_track_adapter = settings.interim_track_adapter;
-  // The set's encounters, or --only's one, or a shard's share of the set.
-  const int first = settings.only >= 0 ? settings.only : settings.shard.index - 1;
-  const int stride = settings.only >= 0 ? 1 : settings.shard.count;
+  // The set's encounters, or --only's one, or a shard's block of the set.
+  const int first = settings.only >= 0 ? settings.only : int(settings.shard.first_of(settings.n));
   const int count = settings.only >= 0 ? 1 : int(settings.shard.owned_of(settings.n));
   std::vector<EncounterRecord> records(static_cast<std::size_t>(count));
   ProgressMeter progress("encounters", "encounters", count);
   const double wall_s = run_jobs(count, settings.jobs, [&](int i) {
-    const int index = first + i * stride;  // its draw comes from its index alone
+    const int index = first + i;  // its draw comes from its index alone
     records[std::size_t(i)] = fly_encounter(spec, settings.seed, index, settings.truth_tracks, settings.textures_dir,
                                             index == (settings.only >= 0 ? settings.only : 0), settings.events);
   }, &progress);
@@ -246,8 +245,8 @@ int merge_encounter_shards(const std::vector<ShardFolder>& shards, const std::st
   header.jobs = summed_jobs(shards);
   header.wall_s = longest_wall_s(shards).empty() ? 0.0 : longest_wall_s(shards).front();
   header.out_dir = out_dir;
-  header.note = merge_note(shards, "the wall time, the jobs, the plan task's times and overruns (and encounters.csv's "
-                                   "plan_overruns column)");
+  header.note = merge_note(shards, "the wall time, the jobs, the plan task's times and overruns, encounters.csv's "
+                                   "plan_overruns column");
   print_encounter_report(stdout, header, totals);
   return 0;
 }

@@ -113,7 +113,9 @@ int run_stacked(const CliArgs& args, FaultCommand* c) {
   if (!c->out_dir.empty() && !prepare_output_folder(c->out_dir, &error))
     return command_error("fault-campaign", error, 1);
   const ShardSpec shard = c->shard;
-  settings.flies = [c, shard](std::uint32_t seed, int index) { return shard.owns(stacked_item(*c, seed, index)); };
+  settings.flies = [c, shard](std::uint32_t seed, int index) {
+    return shard.owns(stacked_item(*c, seed, index), work_items(*c));
+  };
   ProgressMeter progress("fault-campaign --stacked", "flights", long(shard.owned_of(work_items(*c))));
   settings.on_flight_done = [&progress]() { progress.step(); };
   std::vector<StackedFlightRecord> records;
@@ -137,7 +139,8 @@ int run_single(const CliArgs& args, FaultCommand* c) {
   std::string error;
   if (!c->out_dir.empty() && !claim_output_folder(c->out_dir, &error)) return command_error("fault-campaign", error, 1);
   const ShardSpec shard = c->shard;
-  c->single.flies = [shard](int flight) { return shard.owns(flight); };
+  const long long flights = work_items(*c);
+  c->single.flies = [shard, flights](int flight) { return shard.owns(flight, flights); };
   std::vector<FaultFlightRecord> records;
   const double wall_s = run_fault_campaign(c->single, &records);
   return report<FaultFlightRecord>(

@@ -8,8 +8,8 @@
 // kinds and the named triples, N flights each per seed, judged for the
 // safe state within bound (host_sim/flight/stacked_campaign.hpp,
 // docs/faults.md, "Stacked faults"); the same files, the same exit status.
-// `--shard K/N` (needs --out): flight i of the run (over the seeds with
-// --stacked) is shard (i mod N) + 1's; docs/closed-loop.md, "Sharding and merging".
+// `--shard K/N` (needs --out): the K-th of N blocks of the run's flights (in
+// flight order, over the seeds with --stacked); docs/closed-loop.md, "Sharding and merging".
 #pragma once
 #include <string>
 #include <vector>

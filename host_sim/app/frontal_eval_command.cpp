@@ -158,7 +158,8 @@ bool run_frontal_eval(const FrontalEvalOptions& options, FrontalEvalResult* resu
   long long all_frames = 0;
   std::vector<ClipJob> jobs = plan_jobs(options, &all_frames);
   // The clips of this run's shard (all without --shard); the draws are the whole set's.
-  jobs.erase(std::remove_if(jobs.begin(), jobs.end(), [&](const ClipJob& j) { return !options.shard.owns(j.job); }),
+  const long long clips = static_cast<long long>(jobs.size());
+  jobs.erase(std::remove_if(jobs.begin(), jobs.end(), [&](const ClipJob& j) { return !options.shard.owns(j.job, clips); }),
              jobs.end());
   ProgressMeter progress("frontal-eval", "clips", long(jobs.size()), stderr, options.progress, 0.0);
   run_jobs(int(jobs.size()), options.jobs, [&](int j) {

@@ -40,8 +40,8 @@ struct FrontalEvalOptions {
   // frontal result; --with-motion runs them (the flight configuration).
   bool motion_enabled = false;
   double telemetry_latency_error_s = 0.0;  // ReplayOptions::telemetry_latency_error_s
-  // The clips this run renders and scores: clip j (seeds, then kinds, then
-  // clips) is shard (j mod N) + 1's (docs/closed-loop.md, "Sharding and merging").
+  // The clips this run renders and scores: shard K/N's block of the clips
+  // in job order (seeds, then kinds, then clips; docs/closed-loop.md, "Sharding and merging").
   ShardSpec shard;
   std::string note;  // a line the report carries before its last (a shard's, a merge's); "" none
 };

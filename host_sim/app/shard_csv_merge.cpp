@@ -17,9 +17,10 @@ struct Row {
 
 std::size_t field_count(const std::string& line) { return std::size_t(std::count(line.begin(), line.end(), ',')) + 1; }
 
-// The part's rows (after its header) into *rows; its header into *header.
-bool read_part(const CsvShardPart& part, long long items, const CsvRowItem& item_of, std::string* header,
-               std::vector<Row>* rows, std::string* error) {
+// The part's rows (after its header) into *rows. Its header must be
+// *header, or becomes it when *header is empty (the first part's).
+bool read_part(const CsvShardPart& part, const std::string& first_path, long long items, const CsvRowItem& item_of,
+               std::string* header, std::vector<Row>* rows, std::string* error) {
   std::string text;
   if (!read_text_file(part.path, &text, error)) return false;
   if (text.empty()) return fail(error, part.path + ": empty (no header; truncated?)");
@@ -33,7 +34,9 @@ bool read_part(const CsvShardPart& part, long long items, const CsvRowItem& item
     start = end + 1;
     const std::string where = part.path + ":" + std::to_string(++line) + ": ";
     if (line == 1) {
-      *header = row;
+      if (header->empty()) *header = row;
+      if (row != *header)
+        return fail(error, part.path + ": its header is not " + first_path + "'s (another command or version)");
       continue;
     }
     Row r;
@@ -43,7 +46,7 @@ bool read_part(const CsvShardPart& part, long long items, const CsvRowItem& item
                              std::to_string(field_count(*header)) + " (truncated or not this file's row)");
     if (!item_of(row, &r.item) || r.item < 0 || r.item >= items)
       return fail(error, where + "no work item of the run (0 to " + std::to_string(items - 1) + ") in the row");
-    if (!part.shard.owns(r.item))
+    if (!part.shard.owns(r.item, items))
       return fail(error, where + "item " + std::to_string(r.item) + " is not shard " + part.shard.text() + "'s");
     if (r.item < previous) return fail(error, where + "item " + std::to_string(r.item) + " after item " +
                                                   std::to_string(previous) + " (rows out of order)");
@@ -63,13 +66,8 @@ bool merge_shard_csv_text(const std::vector<CsvShardPart>& parts, long long item
   if (parts.empty()) return fail(error, "no shard files to merge");
   std::vector<Row> rows;
   std::string first_header;
-  for (std::size_t p = 0; p < parts.size(); ++p) {
-    std::string header;
-    if (!read_part(parts[p], items, item_of, &header, &rows, error)) return false;
-    if (p == 0) first_header = header;
-    if (header != first_header)
-      return fail(error, parts[p].path + ": its header is not " + parts[0].path + "'s (another command or version)");
-  }
+  for (const CsvShardPart& part : parts)
+    if (!read_part(part, parts.front().path, items, item_of, &first_header, &rows, error)) return false;
   // Items are disjoint between shards: a stable sort keeps each item's rows in its shard's order.
   std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.item < b.item; });
   merged->assign(first_header + "\n");

@@ -16,13 +16,14 @@ std::string run_difference(const ShardManifest& a, const ShardManifest& b) {
   if (a.shard.count != b.shard.count)
     return "shard " + a.shard.text() + " against " + b.shard.text() + " (another N)";
   if (a.options != b.options) {
-    std::string only_a, only_b;
-    for (const std::string& o : a.options)
-      if (std::find(b.options.begin(), b.options.end(), o) == b.options.end()) only_a += " " + o;
-    for (const std::string& o : b.options)
-      if (std::find(a.options.begin(), a.options.end(), o) == a.options.end()) only_b += " " + o;
-    return "other options (" + (only_a.empty() ? std::string(" -") : only_a) + " against" +
-           (only_b.empty() ? std::string(" -") : only_b) + " )";
+    // The options each gives that the other does not, "-" for none.
+    const auto only_in = [](const std::vector<std::string>& x, const std::vector<std::string>& y) {
+      std::string text;
+      for (const std::string& o : x)
+        if (std::find(y.begin(), y.end(), o) == y.end()) text += (text.empty() ? "" : " ") + o;
+      return text.empty() ? std::string("-") : text;
+    };
+    return "other options (" + only_in(a.options, b.options) + " against " + only_in(b.options, a.options) + ")";
   }
   if (a.textures != b.textures)
     return "other textures (" + (a.textures.empty() ? std::string("procedural") : a.textures) + " against " +

@@ -1,11 +1,14 @@
 // One shard of a long run's work items, `--shard K/N` (docs/closed-loop.md,
-// "Sharding and merging"): item i (0-based: a campaign's flight, an
-// encounter, a fault flight, a frontal clip) belongs to shard (i mod N) + 1.
-// Round robin rather than blocks: the items' kinds cycle with the index
-// (indoor / outdoor, the encounter geometries, the fault kinds), so every
-// shard gets a like share of the slow ones. Each item draws its world from
-// its own index, so a shard computes exactly what the whole run computes
-// for the items it owns.
+// "Sharding and merging"): of T items (0-based: a campaign's flight, an
+// encounter, a fault flight, a frontal clip), shard K owns the block
+// [floor((K-1) T / N), floor(K T / N)). Blocks rather than round robin:
+// the items' kinds cycle with the index (a campaign's flight i hovers when
+// i mod 4 = 3 and is indoors when i is even; the encounter geometries, the
+// fault kinds), so with i mod N the shards of N = 2 or 4 would each get one
+// kind (one of 4 all the short hover flights); a block of consecutive items
+// gets every kind in its share. Each item draws its world from its own
+// index, so a shard computes exactly what the whole run computes for the
+// items it owns.
 #pragma once
 #include <string>
 
@@ -19,9 +22,12 @@ inline constexpr int kMaxShardCount = 100000;
 struct ShardSpec {
   int index = 1;  // K, 1-based
   int count = 1;  // N
-  bool owns(long item) const { return item >= 0 && item % count == index - 1; }
-  // The items of [0, total) this shard owns.
-  long owned_of(long total) const { return total >= index ? (total - index) / count + 1 : 0; }
+  // The first item of this shard's block of [0, total), and the block's size.
+  long long first_of(long long total) const { return (index - 1) * total / count; }
+  long long owned_of(long long total) const { return index * total / count - first_of(total); }
+  bool owns(long long item, long long total) const {
+    return item >= first_of(total) && item < first_of(total) + owned_of(total);
+  }
   std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
   bool operator==(const ShardSpec& o) const { return index == o.index && count == o.count; }
 };

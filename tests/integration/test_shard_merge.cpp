@@ -117,17 +117,20 @@ bool reduced_run(const char* work) {
 }  // namespace
 
 TEST_CASE("shard merge: a campaign as 4 shards merges into the campaign, byte for byte but its host timings") {
-  if (reduced_run("16 closed-loop flights")) return;
+  if (reduced_run("14 closed-loop flights")) return;
   loom::test::TempFolder root;
   REQUIRE(root.ok());
-  // 8 flights at 5 Hz: both environments, straight and hover flights, the plotted ones in different shards.
-  const std::vector<std::string> options = {"--flights 8", "--seed 7101", "--fps 5", "--jobs 2"};
+  // 6 flights at 5 Hz in blocks of 1, 2, 1 and 2: both environments, straight and hover flights; the
+  // plotted flights (0 indoors, 1 outdoors) are shard 1's and shard 2's.
+  const std::vector<std::string> options = {"--flights 6", "--seed 7101", "--fps 5", "--jobs 2"};
   const std::vector<std::string> shards = {root.file("B1"), root.file("B2"), root.file("B3"), root.file("B4")};
   run_and_merge("campaign", options, 4, root.file("A"), shards, root.file("M"));
   const std::string a = root.file("A"), m = root.file("M");
   CHECK(file_bytes(a + "/flights.csv") == file_bytes(m + "/flights.csv"));
   CHECK(file_bytes(a + "/obstacles.csv") == file_bytes(m + "/obstacles.csv"));
-  CHECK(lines_of(file_bytes(a + "/flights.csv")).size() == 9);
+  CHECK(lines_of(file_bytes(a + "/flights.csv")).size() == 7);
+  CHECK(loom::test::exists(shards[1] + "/outdoor_top.svg"));  // the outdoor plot came from shard 2
+  CHECK_FALSE(loom::test::exists(shards[0] + "/outdoor_top.svg"));
   CHECK(files_under(a + "/flights").size() == 2);  // the two plotted flights' scenarios
   check_same_files(a, m, {"summary.txt"});
   const std::string sa = file_bytes(a + "/summary.txt"), sm = file_bytes(m + "/summary.txt");
@@ -135,7 +138,7 @@ TEST_CASE("shard merge: a campaign as 4 shards merges into the campaign, byte fo
                 first_difference(run_lines(sa, campaign_host_line), run_lines(sm, campaign_host_line)));
   CHECK(lines_of(sa).back() == lines_of(sm).back());  // detection_accuracy=... avoidance_success=...
   CHECK(sm.find("merged by loom_sim merge from 4 shards") != std::string::npos);
-  const std::string totals = "flights=8 errors=0 frames=";
+  const std::string totals = "flights=6 errors=0 frames=";
   CHECK(sa.substr(sa.find(totals), sa.find(" wall_s=", sa.find(totals)) - sa.find(totals)) ==
         sm.substr(sm.find(totals), sm.find(" wall_s=", sm.find(totals)) - sm.find(totals)));
 
@@ -143,7 +146,7 @@ TEST_CASE("shard merge: a campaign as 4 shards merges into the campaign, byte fo
   const std::string refused = root.file("refused");
   CHECK(merge(refused, {shards[0], shards[1], shards[3]}) == 1);
   CHECK(merge(refused, {shards[0], shards[1], shards[1], shards[2], shards[3]}) == 1);
-  REQUIRE(run("campaign", {"--flights 8", "--seed 7102", "--fps 5", "--jobs 2", "--out " + root.file("C2"),
+  REQUIRE(run("campaign", {"--flights 6", "--seed 7102", "--fps 5", "--jobs 2", "--out " + root.file("C2"),
                            "--shard 2/4"}) == 0);
   CHECK(merge(refused, {shards[0], root.file("C2"), shards[2], shards[3]}) == 1);
   // ... and one whose files were cut or garbled after its run.
@@ -156,7 +159,7 @@ TEST_CASE("shard merge: a campaign as 4 shards merges into the campaign, byte fo
   CHECK(merge(refused, {shards[0], shards[1], root.file("T3"), shards[3]}) == 1);
   CHECK_FALSE(loom::test::exists(refused));
   // A shard into a folder that is not new: refused before it flies.
-  CHECK(run("campaign", {"--flights 8", "--seed 7101", "--fps 5", "--out " + shards[0], "--shard 1/4"}) == 1);
+  CHECK(run("campaign", {"--flights 6", "--seed 7101", "--fps 5", "--out " + shards[0], "--shard 1/4"}) == 1);
 }
 
 TEST_CASE("shard merge: a fault campaign as 3 shards merges into the campaign but its wall times") {

@@ -365,6 +365,59 @@ def more_outputs(r, good, scn):
     r.record("valid", "sitl over a stale --frames-socket", verdict, (err.strip().splitlines() or [""])[-1][:150])
 
 
+def shard_cases(r):
+    """--shard and loom_sim merge (docs/closed-loop.md, "Sharding and merging"): bad shard specs, a shard into a
+    used folder, and merges of sets that are not one run's or whose files were damaged, FIFOs among them."""
+    w = r.work
+    base = ["fault-campaign", "--injections", "1", "--seed", "1", "--jobs", "1"]
+    for spec, why in (("0/2", "K must be 1 to N"), ("3/2", "K must be 1 to N"), ("x", "not K/N"), ("2/0", "N must be")):
+        r.expect_refusal("shard", "fault-campaign --shard %s" % spec, base + ["--out", w + "/s_bad", "--shard", spec],
+                         ["--shard " + spec, why])
+    shards = [w + "/s1", w + "/s2"]
+    for k, d in enumerate(shards, 1):
+        r.expect_accept("shard", "fault-campaign --shard %d/2" % k, base + ["--out", d, "--shard", "%d/2" % k])
+    r.expect_refusal("shard", "a shard into a used folder", base + ["--out", shards[0], "--shard", "1/2"],
+                     [shards[0], "is not empty"])
+    out = w + "/s_merged"
+    r.expect_accept("shard", "merge of both shards", ["merge", "--out", w + "/s_good"] + shards,
+                    check=lambda text: "result=pass" in text)
+    r.expect_refusal("shard", "merge with a shard missing", ["merge", "--out", out, shards[0]], ["2/2", "missing"])
+    r.expect_refusal("shard", "merge with a shard twice", ["merge", "--out", out] + shards + [shards[1]],
+                     ["both shard 2/2"])
+    r.expect_refusal("shard", "merge into a shard's folder", ["merge", "--out", shards[0] + "/m"] + shards,
+                     ["inside"])
+    r.expect_refusal("shard", "merge of a folder that is no shard", ["merge", "--out", out, shards[0], w],
+                     ["has no shard.manifest"])
+
+    def damaged(name, change):
+        d = w + "/s_" + name
+        shutil.copytree(shards[1], d)
+        change(d)
+        return d
+
+    def cut(d):
+        with open(d + "/injections.csv", "r+b") as f:
+            f.truncate(os.path.getsize(d + "/injections.csv") - 5)
+
+    def garble_manifest(d):
+        with open(d + "/shard.manifest", "r+b") as f:
+            f.seek(30)
+            f.write(b"\x00\xff")
+
+    def fifo_manifest(d):
+        os.unlink(d + "/shard.manifest")
+        fifo(d + "/shard.manifest")
+
+    for name, change, must in (("cut", cut, ["injections.csv", "truncated"]),
+                               ("garbled", garble_manifest, ["shard.manifest", "damaged"]),
+                               ("fifo_manifest", fifo_manifest, ["shard.manifest", "not a regular file (a FIFO)"]),
+                               ("fifo_file", lambda d: fifo(d + "/extra.csv"), ["extra.csv", "not a regular file"])):
+        r.expect_refusal("shard", "merge of a shard %s" % name.replace("_", " "),
+                         ["merge", "--out", out, shards[0], damaged(name, change)], must)
+    if os.path.exists(out):
+        r.record("shard", "merge refused: nothing written", "silent", out + " exists")
+
+
 def more_options(r, good, scn):
     """Repeated and conflicting options, hexadecimal numbers, unknown textures, messages in the user's terms."""
     w = r.work
@@ -563,6 +616,7 @@ def main():
     r = Runner(loom_sim, loom_flight, opts["--timeout"], work)
     try:
         hand_made(r)
+        shard_cases(r)
         if loom_flight is not None:
             flight_cases(r, os.path.join(work, "good"))
         else:

@@ -31,7 +31,7 @@ std::string part(int k, int n) {
   for (const char* r : kRows) {
     long long item = 0;
     REQUIRE(loom::host::first_field_item(r, &item));
-    if (loom::host::ShardSpec{k, n}.owns(item)) text += std::string(r) + "\n";
+    if (loom::host::ShardSpec{k, n}.owns(item, kItems)) text += std::string(r) + "\n";
   }
   return text;
 }
@@ -65,6 +65,16 @@ TEST_CASE("csv merge: the shards' rows give the whole run's file, byte for byte"
   std::string merged;
   CHECK(merge(dir, {kHeader, kHeader}, &merged).empty());  // no rows at all: the header
   CHECK(merged == kHeader);
+  // The parts in any order: the rows go by item.
+  std::vector<CsvShardPart> backwards;
+  for (int k = 3; k >= 1; --k) {
+    const std::string name = "back" + std::to_string(k) + ".csv";
+    REQUIRE(dir.write(name, part(k, 3)));
+    backwards.push_back(CsvShardPart{dir.file(name), {k, 3}});
+  }
+  std::string error_backwards;
+  REQUIRE(loom::host::merge_shard_csv_text(backwards, kItems, loom::host::first_field_item, &merged, &error_backwards));
+  CHECK(merged == whole());
   std::vector<CsvShardPart> parts = {{dir.file("part1.csv"), {1, 2}}, {dir.file("part2.csv"), {2, 2}}};
   REQUIRE(dir.write("part1.csv", part(1, 2)));
   REQUIRE(dir.write("part2.csv", part(2, 2)));
@@ -91,11 +101,11 @@ TEST_CASE("csv merge: a truncated, foreign or misplaced part is refused, naming 
   refused({p1, ""}, "part2.csv: empty");
   refused({p1, "flight,name\n1,b\n"}, "part2.csv: its header is not");
   refused({p1, p2 + "\n"}, "an empty row");
-  refused({p1, std::string(kHeader) + "1,b\n"}, "part2.csv:2: 2 fields, the header has 3");
-  refused({p1, std::string(kHeader) + "2,c,\n"}, "part2.csv:2: item 2 is not shard 2/2's");
+  refused({p1, std::string(kHeader) + "3,d\n"}, "part2.csv:2: 2 fields, the header has 3");
+  refused({p1, std::string(kHeader) + "2,c,\n"}, "part2.csv:2: item 2 is not shard 2/2's");  // 2/2 has 3 to 5
   refused({p1, std::string(kHeader) + "7,c,\n"}, "part2.csv:2: no work item of the run (0 to 5)");
   refused({p1, std::string(kHeader) + "x,c,\n"}, "no work item");
-  refused({p1, std::string(kHeader) + "3,d,\n1,b,\n"}, "part2.csv:3: item 1 after item 3 (rows out of order)");
+  refused({p1, std::string(kHeader) + "4,e,\n3,d,\n"}, "part2.csv:3: item 3 after item 4 (rows out of order)");
   refused({p1, std::string("\0\0\0garbage", 10)}, "part2.csv");
   CHECK_FALSE(merge(dir, {p1, p2}, &merged).size());  // the control: the same parts whole merge
 }

@@ -71,23 +71,33 @@ TEST_CASE("shard spec: anything but K/N in range is refused, saying why") {
   CHECK(parse_shard_spec("2/0", &s).find("N must be 1 to") != std::string::npos);
 }
 
-TEST_CASE("shard spec: every item belongs to exactly one shard, round robin") {
+TEST_CASE("shard spec: every item belongs to exactly one shard, in blocks of consecutive items") {
   for (int n : {1, 2, 3, 4, 7}) {
-    for (long total : {0L, 1L, 5L, 8L, 120L}) {
-      long owned = 0;
-      for (long i = 0; i < total; ++i) {
-        int owners = 0;
-        for (int k = 1; k <= n; ++k) owners += ShardSpec{k, n}.owns(i) ? 1 : 0;
-        CHECK(owners == 1);
-        CHECK(ShardSpec{int(i % n) + 1, n}.owns(i));
+    for (long long total : {0LL, 1LL, 5LL, 8LL, 40LL, 120LL}) {
+      long long owned = 0, next = 0;
+      for (int k = 1; k <= n; ++k) {
+        const ShardSpec s{k, n};
+        CHECK(s.first_of(total) == next);  // each block starts where the one before ends
+        next += s.owned_of(total);
+        owned += s.owned_of(total);
+        CHECK(s.owned_of(total) >= total / n);  // sizes differ by one at most
+        CHECK(s.owned_of(total) <= total / n + 1);
       }
-      for (int k = 1; k <= n; ++k) owned += ShardSpec{k, n}.owned_of(total);
       CHECK(owned == total);
+      for (long long i = 0; i < total; ++i) {
+        int owners = 0;
+        for (int k = 1; k <= n; ++k) owners += ShardSpec{k, n}.owns(i, total) ? 1 : 0;
+        CHECK(owners == 1);
+      }
     }
   }
+  // 40 campaign flights in 4: 10 consecutive each, so every shard has indoor, outdoor and hover flights.
+  CHECK(ShardSpec{2, 4}.first_of(40) == 10);
+  CHECK(ShardSpec{2, 4}.owned_of(40) == 10);
+  CHECK(ShardSpec{2, 4}.owned_of(2) == 1);  // 2 items in 4: shards 2 and 4 have one each
   CHECK(ShardSpec{3, 4}.owned_of(2) == 0);
-  CHECK(ShardSpec{2, 4}.owned_of(120) == 30);
-  CHECK_FALSE(ShardSpec{1, 4}.owns(-4));
+  CHECK_FALSE(ShardSpec{1, 4}.owns(-1, 8));
+  CHECK_FALSE(ShardSpec{4, 4}.owns(8, 8));
 }
 
 TEST_CASE("shard spec: the four commands refuse a bad --shard with status 2 before any work") {
