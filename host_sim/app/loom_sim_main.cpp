@@ -17,6 +17,7 @@
 #include "host_sim/app/frontal_eval_command.hpp"
 #include "host_sim/app/intruders_command.hpp"
 #include "host_sim/app/main_options.hpp"
+#include "host_sim/app/merge_command.hpp"
 #include "host_sim/app/motion_eval_command.hpp"
 #include "host_sim/app/sitl_command.hpp"
 #include "host_sim/app/state_eval_command.hpp"
@@ -62,6 +63,10 @@ void usage() {
       "                    [--exact-telemetry]   (diagnostics: no sensor errors, docs/sensor-errors.md)\n"
       "  loom_sim encounters --n N --seed S --out OUT [--truth-tracks] [--jobs J]   moving intruders, four\n"
       "                      policies compared (docs/closed-loop.md, \"Encounters\")\n"
+      "  campaign, encounters, fault-campaign, frontal-eval [--shard K/N]   only the K-th of N blocks of the work\n"
+      "                      items, into a new or empty --out; then\n"
+      "  loom_sim merge --out DIR SHARD_DIR...   the whole run's output from its N shards (docs/closed-loop.md,\n"
+      "                      \"Sharding and merging\")\n"
       "  loom_sim fly --scenario FILE --out OUT [--seed S] [--textures DIR] [--quiet] [--policy straight|reactive_only|free_zone_only|full]\n"
       "               [--fault KIND@T[:DURATION]]...   faults injected at T s of simulated time (docs/faults.md)\n"
       "  loom_sim fault-campaign --injections N --seed S [--jobs J] [--out DIR]   every fault kind N times,\n"
@@ -178,6 +183,7 @@ int main(int argc, char** argv) {
       {"sitl", [](const CliArgs& a) { return loom::host::run_sitl_command(a, LOOM_DEFAULT_DATA_DIR); }},
       {"state-eval", [](const CliArgs& a) { return loom::host::run_state_eval_command(a, LOOM_DEFAULT_DATA_DIR); }},
       {"budget-check", [](const CliArgs& a) { return loom::host::run_budget_check_command(a, LOOM_BUDGETS_DIR); }},
+      {"merge", loom::host::run_merge_command},
       {"bench", run_bench_command},
   };
   for (const Command& c : kCommands)

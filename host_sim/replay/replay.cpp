@@ -74,9 +74,15 @@ fw::AppConfig replay_app_config(const ReplayOptions& options, const hal::sim::Re
 }
 
 void report_startup(const fw::AppConfig& config, const fw::DetectionApp& app, std::FILE* report) {
-  std::fprintf(report, "start-up: %s, %zu bytes of pools for %dx%d\n", fw::version_string(),
-               fw::DetectionApp::startup_bytes(config),
-               config.width_px, config.height_px);
+  std::fprintf(report, "start-up: %s, %zu bytes of pools for %dx%d, board %s\n", fw::version_string(),
+               fw::DetectionApp::startup_bytes(config), config.width_px, config.height_px, app.board().name);
+  const fw::TimetableCheck& t = app.timetable();
+  if (!t.ok())
+    std::fprintf(report,
+                 "note: the %s timetable does not fit a %.1f Hz camera (%lld us due on its fullest frame, %lld us "
+                 "allowed); replayed anyway, every task each tick\n",
+                 app.board().name, config.camera_rate_hz, static_cast<long long>(t.worst_frame_us),
+                 static_cast<long long>(t.frame_allowance_us));
   app.print_memory_map(report);
 }
 
