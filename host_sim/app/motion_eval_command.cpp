@@ -1,17 +1,23 @@
 // See motion_eval_command.hpp.
 #include "host_sim/app/motion_eval_command.hpp"
 
+#include "hal/sim/recorded_camera.hpp"
+#include "hal/sim/text_file.hpp"
 #include "host_sim/replay/output_files.hpp"
 #include "host_sim/replay/replay.hpp"
 #include "host_sim/scoring/track_score.hpp"
 
 #include <dirent.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <sstream>
 #include <vector>
 
 namespace loom::host {
@@ -109,6 +115,101 @@ int score_recording(const std::string& recording_dir, const std::string& out_dir
   return 0;
 }
 
+
+// --frame-stride N: a copy of the recording `from` in `to` that holds
+// every N-th frame (the first, N + 1-th, ...), renumbered 0, 1, 2 ... so
+// that the camera sees no lost frames, each at its true capture time
+// (timestamps.txt, or (N - N_first) / fps without one): the motion task's
+// view of a 30 Hz camera when it runs on every N-th frame. The frames are
+// symbolic links; truth.csv keeps the rows of the kept frames (renumbered),
+// labels.txt and taken.txt their tokens, telemetry.csv is linked as it is
+// (its states are served by time). False with the reason in *error.
+bool write_strided_recording(const std::string& from, const std::string& to, int stride, double fps,
+                             std::string* error) {
+  hal::sim::RecordedCamera camera;
+  hal::sim::RecordedCameraConfig camera_config;
+  camera_config.frame_rate_hz = fps;
+  const hal::sim::RecordingOpenResult opened = camera.open(from.c_str(), camera_config);
+  if (!camera.is_open()) {
+    *error = from + ": cannot open the recording (" + opened.message + ")";
+    return false;
+  }
+  if (::mkdir(to.c_str(), 0755) != 0) {
+    *error = "cannot create " + to + ": " + std::strerror(errno);
+    return false;
+  }
+  char* real = ::realpath(from.c_str(), nullptr);
+  const std::string source = real != nullptr ? std::string(real) : from;
+  std::free(real);
+  std::vector<long long> kept_ids;  // the N of each kept frame, in its new order
+  std::string times;
+  for (std::size_t i = 0; i < camera.frame_count(); i += std::size_t(stride)) {
+    const long long id = static_cast<long long>(camera.frame_id(i));
+    const std::string link = to + "/frame_" + std::to_string(kept_ids.size()) + ".pgm";
+    // The name as the folder spells it is not kept by the camera; frame_N.pgm
+    // is tried first, then the zero-padded names the format allows.
+    std::string target = source + "/frame_" + std::to_string(id) + ".pgm";
+    for (int width = 2; width <= 18 && ::access(target.c_str(), R_OK) != 0; ++width) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%0*lld.pgm", width, id);
+      target = source + name;
+    }
+    if (::symlink(target.c_str(), link.c_str()) != 0) {
+      *error = "cannot link " + link + ": " + std::strerror(errno);
+      return false;
+    }
+    char t[48];
+    std::snprintf(t, sizeof t, "%.6f\n", double(camera.frame_timestamp_us(i)) * 1e-6);
+    times += t;
+    kept_ids.push_back(id);
+  }
+  if (!write_text_file(to + "/timestamps.txt", times, error)) return false;
+  // One token per frame (labels.txt, taken.txt): the kept frames' tokens.
+  std::string text, problem;
+  for (const char* name : {"labels.txt", "taken.txt"}) {
+    const hal::sim::TextFile got = hal::sim::read_text_file(from + "/" + name, &text, &problem);
+    if (got == hal::sim::TextFile::kBad) {
+      *error = problem;
+      return false;
+    }
+    if (got == hal::sim::TextFile::kAbsent) continue;
+    std::istringstream tokens(text);
+    std::string token, kept;
+    for (std::size_t i = 0; tokens >> token; ++i)
+      if (i % std::size_t(stride) == 0) kept += token + "\n";
+    if (!write_text_file(to + "/" + name, kept, error)) return false;
+  }
+  if (is_file(from + "/telemetry.csv") &&
+      ::symlink((source + "/telemetry.csv").c_str(), (to + "/telemetry.csv").c_str()) != 0) {
+    *error = "cannot link " + to + "/telemetry.csv: " + std::strerror(errno);
+    return false;
+  }
+  // truth.csv: the header, then the rows of kept frames with their new number.
+  const hal::sim::TextFile got = hal::sim::read_text_file(from + "/truth.csv", &text, &problem);
+  if (got == hal::sim::TextFile::kBad) {
+    *error = problem;
+    return false;
+  }
+  if (got == hal::sim::TextFile::kAbsent) return true;
+  std::istringstream lines(text);
+  std::string line, truth;
+  for (bool header = true; std::getline(lines, line); header = false) {
+    if (header) {
+      truth += line + "\n";
+      continue;
+    }
+    const std::size_t comma = line.find(',');
+    if (comma == std::string::npos) continue;
+    char* end = nullptr;
+    const long long frame = std::strtoll(line.c_str(), &end, 10);
+    if (end != line.c_str() + comma) continue;
+    const auto at = std::find(kept_ids.begin(), kept_ids.end(), frame);
+    if (at == kept_ids.end()) continue;
+    truth += std::to_string(at - kept_ids.begin()) + line.substr(comma) + "\n";
+  }
+  return write_text_file(to + "/truth.csv", truth, error);
+}
+
 }  // namespace
 
 int run_motion_eval_command(const CliArgs& args) {
@@ -120,9 +221,12 @@ int run_motion_eval_command(const CliArgs& args) {
       real_option("--min-size-px", 0, 10000, "px", "smallest scored box"),
       int_option("--max-gap-frames", 1, 100000, "frames", "longest gap in a track"),
       real_option("--fps", 1, 1000, "Hz", "the recording's frame rate"),
+      // The motion task on every N-th frame of the camera (a timetable that
+      // runs it at a fraction of the frame rate), each at its true time.
+      int_option("--frame-stride", 1, 100, "frames", "replay every N-th frame"),
       // Without a replay the replay's settings would be ignored.
       conflicting(flag_option("--score-only", "score OUT/tracks.csv without a replay"),
-                  "--fps --two-interval --lk-min-window-px --max-corners --lk-max-level --no-lk-prediction "
+                  "--fps --frame-stride --two-interval --lk-min-window-px --max-corners --lk-max-level --no-lk-prediction "
                   "--moving-lk-predicted-level --difference-sigmas --ego --ego-derotated-level "
                   "--epipolar-below-threshold"),
       int_option("--two-interval", 0, 1, "", "two-interval difference, 0 or 1"),
@@ -149,16 +253,35 @@ int run_motion_eval_command(const CliArgs& args) {
   if (recording.empty() || out.empty()) return command_error("motion-eval", "needs --recording DIR --out OUT", 2);
   std::string claim_error;
   if (!claim_output_folder(out, &claim_error)) return command_error("motion-eval", claim_error, 1);
+  // --frame-stride N: the replay and the scores on OUT/strided, every N-th
+  // frame of each sequence (write_strided_recording).
+  const int stride = args.get_int("--frame-stride", 1);
+  std::string source = recording;
+  if (stride > 1) {
+    source = out + "/strided";
+    std::vector<std::string> names = sequence_folders(recording);
+    const bool set = !names.empty();
+    std::string error;
+    if (set && ::mkdir(source.c_str(), 0755) != 0)
+      return command_error("motion-eval", "cannot create " + source + ": " + std::strerror(errno), 1);
+    if (!set) names.emplace_back("");
+    for (const std::string& name : names) {
+      const std::string from = set ? recording + "/" + name : recording;
+      const std::string to = set ? source + "/" + name : source;
+      if (!write_strided_recording(from, to, stride, args.get_double("--fps", 30.0), &error))
+        return command_error("motion-eval", error, 1);
+    }
+  }
   // The replay through the firmware app (its motion and tracking tasks
   // write OUT/tracks.csv), one per sequence of a set, then the scores.
   if (!args.has("--score-only")) {
-    std::vector<std::string> sequences = sequence_folders(recording);
+    std::vector<std::string> sequences = sequence_folders(source);
     const bool is_set = !sequences.empty();
     if (!is_set) sequences.emplace_back("");
     double detect_sum = 0, motion_sum = 0, motion_p90_max = 0;
     for (const std::string& seq : sequences) {
       ReplayOptions options;
-      options.recording_dir = is_set ? recording + "/" + seq : recording;
+      options.recording_dir = is_set ? source + "/" + seq : source;
       options.out_dir = is_set ? out + "/" + seq : out;
       options.write_pictures = false;
       options.report = nullptr;
@@ -206,7 +329,7 @@ int run_motion_eval_command(const CliArgs& args) {
                 "(per sequence, averaged)\n",
                 sequences.size(), detect_sum / n, motion_sum / n, motion_p90_max);
   }
-  return score_recording(recording, out, config);
+  return score_recording(source, out, config);
 }
 
 }  // namespace loom::host
