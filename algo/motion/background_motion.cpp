@@ -8,9 +8,12 @@ namespace loom {
 
 bool BackgroundMotion::init(const MotionDetectorConfig* config, int width_px) {
   config_ = config;
+  // The corners are found on pyramid level corner_detection_level, so
+  // their spacing is scaled to it.
+  const double scale = 1.0 / double(1 << config->corner_detection_level);
   gftt_ = cv::GFTTDetector::create(config->max_corners, config->corner_quality,
-                                   config->corner_min_distance_fraction_of_width * width_px, config->corner_block_px,
-                                   false, 0.04);
+                                   config->corner_min_distance_fraction_of_width * width_px * scale,
+                                   config->corner_block_px, false, 0.04);
   if (gftt_.empty()) return false;
   // GFTT gives at most max_corners; the reserve keeps detect() off the heap.
   keypoints_.reserve(std::size_t(config->max_corners) + 16);
@@ -21,6 +24,7 @@ bool BackgroundMotion::init(const MotionDetectorConfig* config, int width_px) {
 void BackgroundMotion::reset() {
   have_g_tm1_ = have_g_t_ = false;
   g_tm1_ = g_t_ = Homography{};
+  last_inlier_share_ = 1.0;
 }
 
 void BackgroundMotion::advance() {
@@ -35,14 +39,20 @@ MotionFrameStatus BackgroundMotion::estimate(const FlowPyramid& prev, const Flow
                                              const EgoRules* ego) {
   const MotionDetectorConfig& config = *config_;
   // a.i: Shi-Tomasi corners on F_{t-1}.
+  // On pyramid level corner_detection_level (the pyramid's own at most);
+  // OpenCV's pyramid samples level l + 1 at the even pixels of level l, so
+  // a corner at x there is at 2^l x on the base.
   keypoints_.clear();
+  const int level = std::min(config.corner_detection_level, prev.levels);
+  const std::size_t step = prev.derivatives ? 2 : 1;
   {
     ForeignCallScope scope(observer);
-    gftt_->detect(prev.mats[0], keypoints_);
+    gftt_->detect(prev.mats[step * std::size_t(level)], keypoints_);
   }
+  const float scale = static_cast<float>(1 << level);
   corners_.clear();
   for (const cv::KeyPoint& k : keypoints_)
-    if (!corners_.push_back(Point2f{k.pt.x, k.pt.y})) break;
+    if (!corners_.push_back(Point2f{k.pt.x * scale, k.pt.y * scale})) break;
   d->corners = static_cast<int>(corners_.size());
   if (d->corners < config.fit.min_inliers) return MotionFrameStatus::kTooFewCorners;
   // a.ii: LK with the bi-directional check.
@@ -72,9 +82,20 @@ MotionFrameStatus BackgroundMotion::estimate(const FlowPyramid& prev, const Flow
     for (int i = 0; i < n; ++i) corner_guess_[i] = apply_homography(g_tm1_, corners_[std::size_t(i)]);
   }
   d->tracked = lk->track(prev, cur, corners_.data(), n, corner_tracks_.data(), corner_ok_.data(),
-                         config.lk_min_eigen_threshold, config.lk_window_px, predict ? corner_guess_ : nullptr, levels);
+                         config.lk_min_eigen_threshold, config.lk_window_px, predict ? corner_guess_ : nullptr,
+                         predict ? levels : -1);
   MotionFrameStatus status = fit_tracked_corners(d);
-  if (predict && (status != MotionFrameStatus::kOk || 2 * d->inliers < n)) {
+  // The share of the corners that are inliers of G is the scene's share of
+  // background corners, which changes little in one frame period; a wrong
+  // prediction drops it at once (corners lost or one texture period off).
+  // So the predicted fit fails when its share falls under
+  // prediction_fallback_inlier_ratio of the last fit's (the frame G_{t-1}
+  // came from; without one, of all the corners). A near obstacle over half
+  // of the image keeps the share near one half frame after frame: against
+  // a fixed half every such frame was tracked twice for the same G.
+  const double reference = have_g_tm1_ ? last_inlier_share_ : 1.0;
+  const double share = n > 0 ? double(d->inliers) / double(n) : 0.0;
+  if (predict && (status != MotionFrameStatus::kOk || share < config.prediction_fallback_inlier_ratio * reference)) {
     // The camera's motion changed more than the shallow search follows (a
     // right prediction leaves most corners on the background, inliers of
     // G_t; a wrong one leaves them on a wrong texture period or lost): the
@@ -84,6 +105,7 @@ MotionFrameStatus BackgroundMotion::estimate(const FlowPyramid& prev, const Flow
                            config.lk_min_eigen_threshold, config.lk_window_px);
     status = fit_tracked_corners(d);
   }
+  if (status == MotionFrameStatus::kOk) last_inlier_share_ = double(d->inliers) / double(n);
   return status;
 }
 

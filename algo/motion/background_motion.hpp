@@ -16,8 +16,9 @@
 //    pull a plain least-squares G towards them (docs/moving-obstacles.md,
 //    "Departures from the seed, and why").
 //  - Predicted starts, for time: with a G_{t-1}, each corner's LK starts at
-//    G_{t-1}(c_{t-1}) over lk_predicted_max_level levels; when under half
-//    of the corners are inliers of G_t, or the fit fails, the frame is
+//    G_{t-1}(c_{t-1}) over lk_predicted_max_level levels; when the share of
+//    the corners that are inliers of G_t falls under half of the last
+//    fit's (prediction_fallback_inlier_ratio), or the fit fails, the frame is
 //    tracked again with the seed's full search from the unmoved corners,
 //    and prediction_fallbacks() counts it (docs/moving-obstacles.md,
 //    "Predicted starts").
@@ -101,6 +102,7 @@ class BackgroundMotion {
   bool have_g_tm1_ = false, have_g_t_ = false;
   Homography g_tm1_, g_t_;
   double last_fit_rms_px_ = 0;
+  double last_inlier_share_ = 1.0;  // inliers / corners of the last fit that succeeded
   std::uint32_t prediction_fallbacks_ = 0;
 };
 

@@ -21,6 +21,8 @@ std::size_t ChangedRegions::bytes_needed(const ProcessingGeometry& g) {
 bool ChangedRegions::init(const MotionDetectorConfig& config, const ProcessingGeometry& geometry, ByteArena* arena) {
   geometry_ = geometry;
   b_threshold_ = config.b_threshold;
+  budget_ = std::min(config.moving_lk_points_per_frame, cap::kMaxMovingPoints);
+  min_cluster_points_ = config.min_cluster_points;
   const int cell = geometry.cell_px;
   min_changed_per_cell_ = std::max(1, static_cast<int>(std::ceil(config.changed_cell_min_fraction * cell * cell)));
   const int w = geometry.width_px, h = geometry.height_px;
@@ -51,6 +53,63 @@ void ChangedRegions::find(MotionDiagnostics* d) {
   if (candidates_.empty()) return;
   link_cells();
   measure_regions();
+  keep_within_budget(d);
+}
+
+// The LK budget of the points on B (moving_lk_points_per_frame): when more
+// candidates qualify, each changed region gets its strongest candidate,
+// then every region its second strongest, and so on (ties: the brighter B,
+// then the earlier cell), and the candidates on no region come last, by
+// B. So a small object next to a large one keeps its points (a cluster
+// needs min_cluster_points of them) while a large region, whose box is its
+// own extent, gives up the redundant ones; a region with fewer candidates
+// than a cluster needs ranks with the candidates on no region. The kept candidates stay in cell
+// order; the number left out is counted (candidates_over_budget).
+void ChangedRegions::keep_within_budget(MotionDiagnostics* d) {
+  const int n = static_cast<int>(candidates_.size());
+  if (budget_ <= 0 || n <= budget_) return;
+  // Pass 1: per candidate its region (-1: none), ordered by region, then
+  // the stronger B first; the position within its region is its rank.
+  for (int i = 0; i < n; ++i) {
+    const int region = region_of(candidates_[std::size_t(i)]);
+    order_[i] = BudgetKey{region, 0, 255 - candidate_b_[i], i};
+  }
+  std::sort(order_, order_ + n, [](const BudgetKey& a, const BudgetKey& b) {
+    if (a.region != b.region) return a.region < b.region;
+    if (a.weakness != b.weakness) return a.weakness < b.weakness;
+    return a.index < b.index;
+  });
+  // Pass 2: the rank within each region (region-less candidates after every
+  // ranked one), then the budget's worth by rank, B and cell.
+  // A region with fewer candidates than a cluster needs (min_cluster_points)
+  // cannot be reported by itself: its candidates rank with those on no region.
+  constexpr int kNoRegion = cap::kMaxMovingPoints;  // above any rank within a region
+  for (int i = 0, run = 0; i < n; ++i) {
+    run = (i > 0 && order_[i].region == order_[i - 1].region) ? run + 1 : 0;
+    order_[i].rank = order_[i].region < 0 ? kNoRegion : run;
+  }
+  for (int i = 0; i < n;) {
+    int j = i;
+    while (j < n && order_[j].region == order_[i].region) ++j;
+    if (j - i < min_cluster_points_)
+      for (int k = i; k < j; ++k) order_[k].rank = kNoRegion;
+    i = j;
+  }
+  std::sort(order_, order_ + n, [](const BudgetKey& a, const BudgetKey& b) {
+    if (a.rank != b.rank) return a.rank < b.rank;
+    if (a.weakness != b.weakness) return a.weakness < b.weakness;
+    return a.index < b.index;
+  });
+  std::uint8_t keep[cap::kMaxMovingPoints] = {};
+  for (int i = 0; i < budget_; ++i) keep[order_[i].index] = 1;
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+    if (keep[i] != 0) {
+      candidates_[std::size_t(k)] = candidates_[std::size_t(i)];
+      candidate_b_[k++] = candidate_b_[i];
+    }
+  candidates_.resize(std::size_t(k));
+  d->candidates_over_budget = n - k;
 }
 
 // b.ii: one candidate per cell of B_{t-1}, its strongest pixel above the
@@ -108,7 +167,8 @@ void ChangedRegions::find_candidates(MotionDiagnostics* d) {
             by = y;
           }
       }
-      if (best >= level) candidates_.push_back(Point2f{static_cast<float>(bx), static_cast<float>(by)});
+      if (best >= level && candidates_.push_back(Point2f{static_cast<float>(bx), static_cast<float>(by)}))
+        candidate_b_[candidates_.size() - 1] = static_cast<std::uint8_t>(best);
     }
   }
   d->candidates = qualified;

@@ -23,10 +23,14 @@
 //  - changed_fraction(box): the share of B above b_threshold under a box,
 //    for callers that want evidence of motion where a track is predicted
 //    (the seed's "correct the miss-detection" by the Kalman output).
+//  - A budget of LK tracks (moving_lk_points_per_frame): when more
+//    candidates qualify, each region's strongest first, region by region
+//    (keep_within_budget), counted in candidates_over_budget.
 // Memory: B, the warp scratch, the masks and the per-cell arrays are carved
 // from a ByteArena at init; the candidates are a fixed member.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 
 #include "algo/common/capacities.hpp"
 #include "algo/common/geometry.hpp"
@@ -79,6 +83,7 @@ class ChangedRegions {
 
  private:
   void find_candidates(MotionDiagnostics* d);
+  void keep_within_budget(MotionDiagnostics* d);
   void link_cells();
   void measure_regions();
 
@@ -91,6 +96,15 @@ class ChangedRegions {
   Span<int> region_short_px_;  // per root cell: the region's shorter side (px), from measure_regions (arena)
   Span<int> region_extent_;    // per root cell: min gx, max gx, min gy, max gy (arena scratch)
   Candidates candidates_;      // P_{t-1}
+  std::uint8_t candidate_b_[cap::kMaxMovingPoints] = {};  // B at each candidate
+  int budget_ = cap::kMaxMovingPoints;                    // moving_lk_points_per_frame
+  int min_cluster_points_ = 3;                            // MotionDetectorConfig::min_cluster_points
+  // keep_within_budget's order: the region (-1: none), the rank within it,
+  // 255 - B, the candidate's index.
+  struct BudgetKey {
+    int region, rank, weakness, index;
+  };
+  BudgetKey order_[cap::kMaxMovingPoints] = {};
 };
 
 }  // namespace loom

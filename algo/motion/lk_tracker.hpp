@@ -8,7 +8,9 @@
 // (cv::calcOpticalFlowPyrLK forward, then back from where it ended; a track
 // is kept when the round trip ends within forward_backward_max_px of its
 // start and the forward end is inside the image).
-// Departure from the seed, and why: predicted starts. With a guess (where
+// Departures from the seed, and why: the backward pass starts at the point
+// itself over lk_backward_max_level levels (it only has to follow the
+// forward track's error); and predicted starts. With a guess (where
 // each point is expected in the second frame) the forward search starts
 // there and uses fewer pyramid levels; the backward pass starts at the
 // point itself, where a consistent track must return
@@ -69,9 +71,9 @@ class LkTracker {
   // LK from pyramid a to b for `n` points (at most cap::kMaxFlowPoints),
   // then back; writes the forward positions and whether each passed both
   // directions and the check; returns how many did. `guess` (nullable):
-  // where each point is expected in b; the search then starts there and
-  // uses `levels` pyramid levels (else every level, from the unmoved
-  // points).
+  // where each point is expected in b; the search then starts there
+  // (else from the unmoved points). `levels` >= 0: the pyramid levels
+  // above the base the search uses (at most the pyramid's); -1: every level.
   int track(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, int n, Point2f* to, std::uint8_t* ok,
             double min_eigen, int window_px, const Point2f* guess = nullptr, int levels = -1);
 
@@ -79,6 +81,7 @@ class LkTracker {
   int max_iterations_ = 20;
   double epsilon_px_ = 0.03;
   double forward_backward_max_px_ = 1.0;
+  int backward_max_level_ = 1;
   int width_px_ = 0, height_px_ = 0;
   int levels_ = 0;
   ForeignCallObserver* observer_ = nullptr;

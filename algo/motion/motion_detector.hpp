@@ -115,6 +115,9 @@ class MotionDetector {
   std::uint32_t pyramid_reallocations() const { return ring_.reallocations(); }
   // Frames whose predicted background LK failed and were tracked again in full.
   std::uint32_t prediction_fallbacks() const { return background_.prediction_fallbacks(); }
+  // Frames with more candidate points on B than the LK budget
+  // (moving_lk_points_per_frame; MotionDiagnostics::candidates_over_budget).
+  std::uint32_t over_budget_frames() const { return over_budget_frames_; }
 
  private:
   MotionDetectorConfig config_{};
@@ -122,6 +125,7 @@ class MotionDetector {
   ProcessingGeometry geometry_{};
   int frames_seen_ = 0;
   double last_t_s_ = 0;
+  std::uint32_t over_budget_frames_ = 0;
   // The stages, in the order process() runs them; lk_ is shared by the two
   // that track points.
   FrameRing ring_;

@@ -22,7 +22,11 @@ struct MotionDetectorConfig {
   int processing_max_width_px = 320;
   // --- a.i: background corners on F_{t-1} (Shi-Tomasi). ---
   // 300 corners over-determine an 8-parameter homography many times over
-  // even with half of them on movers; more only costs LK time.
+  // even with half of them on movers. 150 (the fit's error sigma sqrt(8 /
+  // N) still 0.07 px) cost half the background's LK, but on a two-plane
+  // scene the fit settled on the other wall (tests/unit/algo/motion/
+  // test_motion_ego.cpp) and the static intruder scenes gained confirmed
+  // false tracks (seed 3: 1 -> 6; docs/moving-obstacles.md, "An LK budget").
   int max_corners = 300;                      // clamped to cap::kMaxFlowPoints
   // Relative to the strongest corner's min eigenvalue (OpenCV's meaning).
   // 0.01 is OpenCV's usual value; low so that weakly textured frames still
@@ -32,6 +36,14 @@ struct MotionDetectorConfig {
   // the corners over the frame so that G is not fitted on one region.
   double corner_min_distance_fraction_of_width = 0.025;
   int corner_block_px = 3;                    // Shi-Tomasi window (OpenCV's default)
+  // The pyramid level the corners are found on (0: the processing level).
+  // The corners only choose where the correspondences are; LK places them
+  // on the base level. Level 1 scores a quarter of the pixels (1.8 M instead
+  // of 7 M instructions a frame), but its corners are a coarser texture's,
+  // and with them the two-plane scene of test_motion_ego.cpp no longer broke
+  // one homography for the image-only detector: 0 (docs/moving-obstacles.md,
+  // "An LK budget").
+  int corner_detection_level = 0;
   // --- a.ii: Lucas-Kanade. ---
   int lk_window_px = 15;                      // square window, odd
   // Pyramid levels above the base: 3 levels of halving let a 15 px window
@@ -59,6 +71,20 @@ struct MotionDetectorConfig {
   // misregistered edge, started at the background's prediction, settles
   // on a nearby edge and looks like motion.
   int moving_lk_predicted_max_level = -1;
+  // The predicted fit fails, and the frame is tracked again in full, when
+  // the share of the corners that are inliers of G_t falls under this
+  // fraction of the last fit's share (without a last fit, of 1): the share
+  // of background corners is the scene's and changes little in one frame
+  // period, while a wrong prediction drops it at once. Half: a jerk that
+  // loses most corners falls back; a near obstacle that holds half of the
+  // corners frame after frame does not (a fixed half of the corners
+  // re-tracked each such frame in full for the same G).
+  double prediction_fallback_inlier_ratio = 0.5;
+  // Levels of the backward pass of the bi-directional check, which starts
+  // at the point itself: it follows the forward track's error, under
+  // forward_backward_max_px for a track that passes, which the base level
+  // alone follows (7 px with a 15 px window); one level more for margin.
+  int lk_backward_max_level = 1;
   int lk_max_iterations = 20;
   double lk_epsilon_px = 0.03;
   // OpenCV's default: refuses points whose gradient matrix is near singular.
@@ -110,6 +136,31 @@ struct MotionDetectorConfig {
   // seeds"). 7 px: the smallest window whose 49 gradients still
   // give LK a well-conditioned 2x2 system on a textured object.
   int moving_lk_min_window_px = 7;
+  // The LK budget of the points on B: at most this many are tracked a
+  // frame (ChangedRegions::keep_within_budget: each changed region's
+  // strongest B first, region by region, the ones on no region last;
+  // MotionDiagnostics::candidates_over_budget counts the rest; a region
+  // with fewer candidates than min_cluster_points ranks with those). A
+  // point's track costs about 30 k x86-64 instructions a pyramid level and
+  // direction with the 15 px window (callgrind, budget-check's workload),
+  // 150-170 k over the levels its reach needs, forward and back: 200
+  // points are about 33 M a frame, where the 30 M budget of the whole task
+  // (20 ms at the Pi 4's 1.5e9 instructions/s, docs/timing-budget.md)
+  // would leave room for about 60 after the warp, the corners and the fit.
+  // At 100 vtest_a lost 6 points of recall (walkers and residue regions
+  // outnumber the points), at 200 it holds (docs/moving-obstacles.md, "An
+  // LK budget"). A cluster needs min_cluster_points points and its box is
+  // the extent of its changed region, so a large region gives up its
+  // redundant points first.
+  int moving_lk_points_per_frame = 200;
+  // The fastest own image motion of an object (px/s at the processing
+  // level) that the search for the points on B follows: 400 px/s is
+  // 2 rad/s at f = 193 px (the 92 deg diagonal camera at 320 px), an
+  // intruder crossing at 10 m/s 5 m away. With the background's
+  // displacement under G_t it sets the pyramid levels of that search
+  // (MovingPoints::levels_for; lk_max_level at most): at 30 Hz 13 px a
+  // frame, at 15 Hz 27 px, the same speed at any frame rate.
+  double moving_max_speed_pxps = 400.0;
   // --- b.iii: pruning by motion difference. ---
   // T in ||g_t - L_t||^2 > T (px^2 per frame^2, in pixels of the
   // processing level). sqrt(T) = 1 px/frame is

@@ -49,6 +49,10 @@ struct MotionDiagnostics {
   double fit_rms_px = 0;       // RMS transfer error over them
   int candidates = 0;          // points on B_{t-1}
   int candidates_dropped = 0;  // beyond cap::kMaxMovingPoints (the weakest)
+  // Beyond the LK budget of the points on B (moving_lk_points_per_frame),
+  // left untracked (ChangedRegions::keep_within_budget: each region's
+  // strongest kept first); 0 on a frame within the budget.
+  int candidates_over_budget = 0;
   int candidates_tracked = 0;  // passed LK and the forward-backward check
   int moving_points = 0;       // kept by the pruning test
   int clusters = 0;            // with at least min_cluster_points

@@ -369,3 +369,71 @@ TEST_CASE("the noise-scaled pruning threshold: a patch moving 3 px a frame is ke
   CHECK(fixed_boxes >= 5);
   CHECK(scaled_boxes == 0);
 }
+
+namespace {
+
+// Frame k of the translating background with two checker patches moving on
+// their own: a large one (40 px, 3 px a frame right) and a small one
+// (12 px, 3 px a frame down), far apart.
+Image render_two_patches(int w, int h, int k) {
+  Image image = render(w, h, k, 20.0 + 3.0 * k, 30.0, 40);
+  const double sx = 150.0, sy = 20.0 + 3.0 * k;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double u = x - sx, t = y - sy;
+      if (u >= 0 && t >= 0 && u < 12 && t < 12)
+        image.at(x, y) = ((static_cast<int>(u) / 3 + static_cast<int>(t) / 3) % 2 == 0) ? 235 : 20;
+    }
+  return image;
+}
+
+}  // namespace
+
+TEST_CASE("the LK budget of the points on B: more candidates than the budget track exactly the budget, the same ones every run, counted, and a small object keeps its points") {
+  constexpr int kW = 192, kH = 144;
+  MotionDetectorConfig unbounded, bounded;
+  unbounded.moving_lk_points_per_frame = cap::kMaxMovingPoints;
+  bounded.moving_lk_points_per_frame = 12;  // under the large patch's candidates alone
+  Fixture all(kW, kH, unbounded), f(kW, kH, bounded), again(kW, kH, bounded);
+  int over_budget_frames = 0, small_found = 0, large_found = 0, frames = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Image frame = render_two_patches(kW, kH, k);
+    all.step(frame, k / 30.0);
+    const MotionFrameStatus status = f.step(frame, k / 30.0);
+    again.step(frame, k / 30.0);
+    if (k < 2) continue;
+    REQUIRE_MESSAGE(status == MotionFrameStatus::kOk, to_string(status));
+    ++frames;
+    const MotionDiagnostics& d = f.diagnostics;
+    // The unbounded detector sees more candidates than the budget on this frame.
+    REQUIRE(all.diagnostics.candidates - all.diagnostics.candidates_dropped > bounded.moving_lk_points_per_frame);
+    CHECK(all.diagnostics.candidates_over_budget == 0);
+    // Exactly the budget is tracked; the rest is counted, none silently lost.
+    CHECK(d.candidates - d.candidates_dropped - d.candidates_over_budget == bounded.moving_lk_points_per_frame);
+    CHECK(d.candidates_tracked <= bounded.moving_lk_points_per_frame);
+    over_budget_frames += d.candidates_over_budget > 0;
+    // Deterministic: a second detector on the same frames chose the same points.
+    CHECK(again.diagnostics.candidates_over_budget == d.candidates_over_budget);
+    CHECK(again.diagnostics.candidates_tracked == d.candidates_tracked);
+    CHECK(again.diagnostics.moving_points == d.moving_points);
+    REQUIRE(again.detections.size() == f.detections.size());
+    for (std::size_t i = 0; i < f.detections.size(); ++i) {
+      CHECK(again.detections[i].x_px == f.detections[i].x_px);
+      CHECK(again.detections[i].y_px == f.detections[i].y_px);
+    }
+    // The small patch, next to a large region that alone fills the budget,
+    // keeps enough points to be reported (each region's strongest first).
+    bool small = false, large = false;
+    for (const MotionDetection& det : f.detections) {
+      small = small || contains(det, 156.0, 26.0 + 3.0 * k);
+      large = large || contains(det, 40.0 + 3.0 * k, 50.0);
+    }
+    small_found += small;
+    large_found += large;
+  }
+  CHECK(over_budget_frames == frames);
+  CHECK(f.detector->over_budget_frames() == static_cast<std::uint32_t>(frames));
+  CHECK(all.detector->over_budget_frames() == 0);
+  CHECK(small_found >= frames - 1);
+  CHECK(large_found >= frames - 1);
+}
