@@ -87,7 +87,6 @@ void LkTracker::init(const MotionDetectorConfig& config, int width_px, int heigh
   max_iterations_ = config.lk_max_iterations;
   epsilon_px_ = config.lk_epsilon_px;
   forward_backward_max_px_ = config.forward_backward_max_px;
-  backward_max_level_ = config.lk_backward_max_level;
   width_px_ = width_px;
   height_px_ = height_px;
   levels_ = levels;
@@ -102,21 +101,18 @@ int LkTracker::track(const FlowPyramid& a, const FlowPyramid& b, const Point2f* 
   const bool predicted = guess != nullptr;
   const int max_level = levels >= 0 ? std::min(levels, levels_) : levels_;
   const int flags = predicted ? cv::OPTFLOW_USE_INITIAL_FLOW : 0;
-  // Forward from the prediction (or the point); backward always from the
-  // point itself, where a consistent track must return: what the backward
-  // search follows is then the forward track's own error, which for a
-  // track that passes is under forward_backward_max_px, so it needs
-  // backward_max_level levels, not the forward search's.
-  if (predicted) std::memcpy(to, guess, sizeof(Point2f) * std::size_t(n));
-  std::memcpy(back_, from, sizeof(Point2f) * std::size_t(n));
-  const int back_level = std::min(max_level, backward_max_level_);
+  if (predicted) {
+    // Forward from the prediction; backward from the point itself, where a
+    // consistent track must return.
+    std::memcpy(to, guess, sizeof(Point2f) * std::size_t(n));
+    std::memcpy(back_, from, sizeof(Point2f) * std::size_t(n));
+  }
   cv::Mat from_mat = points_mat(from, n), to_mat = points_mat(to, n), back_mat = points_mat(back_, n);
   cv::Mat fwd(n, 1, CV_8UC1, status_fwd_), bwd(n, 1, CV_8UC1, status_bwd_), err(n, 1, CV_32FC1, error_);
   {
     ForeignCallScope scope(observer_);
     cv::calcOpticalFlowPyrLK(a.mats, b.mats, from_mat, to_mat, fwd, err, win, max_level, criteria, flags, min_eigen);
-    cv::calcOpticalFlowPyrLK(b.mats, a.mats, to_mat, back_mat, bwd, err, win, back_level, criteria,
-                             cv::OPTFLOW_USE_INITIAL_FLOW, min_eigen);
+    cv::calcOpticalFlowPyrLK(b.mats, a.mats, to_mat, back_mat, bwd, err, win, max_level, criteria, flags, min_eigen);
   }
   const float fb2 = static_cast<float>(forward_backward_max_px_ * forward_backward_max_px_);
   const float max_x = static_cast<float>(width_px_ - 1), max_y = static_cast<float>(height_px_ - 1);

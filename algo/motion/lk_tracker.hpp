@@ -8,9 +8,7 @@
 // (cv::calcOpticalFlowPyrLK forward, then back from where it ended; a track
 // is kept when the round trip ends within forward_backward_max_px of its
 // start and the forward end is inside the image).
-// Departures from the seed, and why: the backward pass starts at the point
-// itself over lk_backward_max_level levels (it only has to follow the
-// forward track's error); and predicted starts. With a guess (where
+// Departure from the seed, and why: predicted starts. With a guess (where
 // each point is expected in the second frame) the forward search starts
 // there and uses fewer pyramid levels; the backward pass starts at the
 // point itself, where a consistent track must return
@@ -81,7 +79,6 @@ class LkTracker {
   int max_iterations_ = 20;
   double epsilon_px_ = 0.03;
   double forward_backward_max_px_ = 1.0;
-  int backward_max_level_ = 1;
   int width_px_ = 0, height_px_ = 0;
   int levels_ = 0;
   ForeignCallObserver* observer_ = nullptr;

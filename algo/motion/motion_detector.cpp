@@ -39,8 +39,7 @@ bool config_valid(const MotionDetectorConfig& c) {
          c.fit.min_inliers >= 4 && c.camera.fx_px >= 0 && c.camera.fy_px >= 0 && c.ego_derotated_max_level >= -1 &&
          c.ego_derotated_max_level <= 7 && c.epipolar_noise_sigmas > 0 && c.ego_velocity_noise_mps >= 0 &&
          c.epipolar_max_direction_sigma_rad > 0 && c.prediction_fallback_inlier_ratio >= 0 &&
-         c.prediction_fallback_inlier_ratio <= 1 && c.moving_lk_points_per_frame >= 1 && c.moving_max_speed_pxps >= 0 && c.corner_detection_level >= 0 && c.corner_detection_level <= 3 &&
-         c.lk_backward_max_level >= 0;
+         c.prediction_fallback_inlier_ratio <= 1 && c.moving_lk_points_per_frame >= 1 && c.corner_detection_level >= 0 && c.corner_detection_level <= 3;
 }
 
 bool size_valid(int w, int h) {
@@ -140,8 +139,8 @@ MotionFrameStatus MotionDetector::process(const GreyImageView& frame, double t_s
   regions_.find(d);
   if (regions_.candidates().empty()) return finish(MotionFrameStatus::kOk);
   // b.ii-iii: their LK into F_t, the pruning; then the clusters and boxes.
-  points_.measure(&regions_, ring_, background_.previous(), background_.current(), background_.fit_rms_px(), dt_s, &lk_,
-                  d, &ego_);
+  points_.measure(&regions_, ring_, background_.previous(), background_.current(), background_.fit_rms_px(), &lk_, d,
+                  &ego_);
   if (d->candidates_over_budget > 0) ++over_budget_frames_;
   clusters_.cluster(points_.kept(), &regions_, dt_s, d, out);
   return finish(MotionFrameStatus::kOk);

@@ -80,11 +80,6 @@ struct MotionDetectorConfig {
   // corners frame after frame does not (a fixed half of the corners
   // re-tracked each such frame in full for the same G).
   double prediction_fallback_inlier_ratio = 0.5;
-  // Levels of the backward pass of the bi-directional check, which starts
-  // at the point itself: it follows the forward track's error, under
-  // forward_backward_max_px for a track that passes, which the base level
-  // alone follows (7 px with a 15 px window); one level more for margin.
-  int lk_backward_max_level = 1;
   int lk_max_iterations = 20;
   double lk_epsilon_px = 0.03;
   // OpenCV's default: refuses points whose gradient matrix is near singular.
@@ -153,14 +148,6 @@ struct MotionDetectorConfig {
   // the extent of its changed region, so a large region gives up its
   // redundant points first.
   int moving_lk_points_per_frame = 200;
-  // The fastest own image motion of an object (px/s at the processing
-  // level) that the search for the points on B follows: 400 px/s is
-  // 2 rad/s at f = 193 px (the 92 deg diagonal camera at 320 px), an
-  // intruder crossing at 10 m/s 5 m away. With the background's
-  // displacement under G_t it sets the pyramid levels of that search
-  // (MovingPoints::levels_for; lk_max_level at most): at 30 Hz 13 px a
-  // frame, at 15 Hz 27 px, the same speed at any frame rate.
-  double moving_max_speed_pxps = 400.0;
   // --- b.iii: pruning by motion difference. ---
   // T in ||g_t - L_t||^2 > T (px^2 per frame^2, in pixels of the
   // processing level). sqrt(T) = 1 px/frame is

@@ -29,20 +29,8 @@ int MovingPoints::window_for(int region_short_side_px) const {
   return side >= classes[2] ? classes[2] : (side >= classes[1] ? classes[1] : classes[0]);
 }
 
-// The pyramid levels above the base a search from the unmoved points needs
-// to follow reach_px with this window: LK converges from about half its
-// window at each level, so levels 0 .. L follow (w - 1) / 2 (2^(L+1) - 1)
-// px; at most lk_max_level.
-int MovingPoints::levels_for(int window_px, float reach_px) const {
-  const float half = static_cast<float>((window_px - 1) / 2);
-  int level = 0;
-  while (level < config_->lk_max_level && half * static_cast<float>((2 << level) - 1) < reach_px) ++level;
-  return level;
-}
-
 int MovingPoints::track_by_window(const ChangedRegions::Candidates& from, const FlowPyramid& a, const FlowPyramid& b,
-                                  LkTracker* lk, Point2f* to, std::uint8_t* ok, float reach_px,
-                                  const Homography* guess) {
+                                  LkTracker* lk, Point2f* to, std::uint8_t* ok, const Homography* guess) {
   const int n = static_cast<int>(from.size());
   int classes[3];
   window_classes(*config_, classes);
@@ -57,9 +45,8 @@ int MovingPoints::track_by_window(const ChangedRegions::Candidates& from, const 
         class_from_[k++] = from[std::size_t(i)];
       }
     if (k == 0) continue;
-    const int levels = guess != nullptr ? config_->moving_lk_predicted_max_level : levels_for(classes[c], reach_px);
     tracked += lk->track(a, b, class_from_, k, class_to_, class_ok_, config_->moving_min_eigen_threshold, classes[c],
-                         guess != nullptr ? class_guess_ : nullptr, levels);
+                         guess != nullptr ? class_guess_ : nullptr, config_->moving_lk_predicted_max_level);
     for (int j = 0; j < k; ++j) {
       to[class_index_[j]] = class_to_[j];
       ok[class_index_[j]] = class_ok_[j];
@@ -69,30 +56,19 @@ int MovingPoints::track_by_window(const ChangedRegions::Candidates& from, const 
 }
 
 void MovingPoints::measure(ChangedRegions* regions, const FrameRing& ring, const Homography& g_tm1,
-                           const Homography& g_t, double fit_rms_px, double dt_s, LkTracker* lk,
-                           MotionDiagnostics* d, const EgoRules* ego) {
+                           const Homography& g_t, double fit_rms_px, LkTracker* lk, MotionDiagnostics* d,
+                           const EgoRules* ego) {
   const ChangedRegions::Candidates& from = regions->candidates();
   const int n = static_cast<int>(from.size());
-  // The reach of the search from P_{t-1}: the background's largest
-  // displacement at the candidates under G_t, plus the fastest own motion
-  // followed (moving_max_speed_pxps) over this frame's interval, so the
-  // search covers the same speeds at any frame rate.
-  float background_px2 = 0;
-  for (int i = 0; i < n; ++i) {
-    window_[i] = window_for(regions->short_side_px(from[std::size_t(i)]));
-    background_px2 = std::max(background_px2, distance_squared(apply_homography(g_t, from[std::size_t(i)]), from[std::size_t(i)]));
-  }
-  const float reach_px = std::sqrt(background_px2) + static_cast<float>(config_->moving_max_speed_pxps * dt_s);
+  for (int i = 0; i < n; ++i) window_[i] = window_for(regions->short_side_px(from[std::size_t(i)]));
   // b.ii: L_t by LK on the appearance images F_{t-1} -> F_t (and, for the
   // two-interval test, F_{t-1} -> F_{t-2}). Predicted, the search starts
   // where the background would have taken each point (G_t P_{t-1}) and
   // follows the object's own motion only.
   const bool predict = config_->moving_lk_predicted_max_level >= 0;
-  d->candidates_tracked =
-      track_by_window(from, ring.pyramid(1), ring.pyramid(0), lk, to_, ok_, reach_px, predict ? &g_t : nullptr);
+  d->candidates_tracked = track_by_window(from, ring.pyramid(1), ring.pyramid(0), lk, to_, ok_, predict ? &g_t : nullptr);
   const bool two = config_->two_interval_difference && invert_homography(g_tm1, &g_back_);
-  if (two)
-    d->candidates_back_tracked = track_by_window(from, ring.pyramid(1), ring.pyramid(2), lk, back_, back_ok_, reach_px);
+  if (two) d->candidates_back_tracked = track_by_window(from, ring.pyramid(1), ring.pyramid(2), lk, back_, back_ok_);
   prune(g_t, from.data(), to_, ok_, n, two, fit_rms_px, d, ego);
 }
 

@@ -23,10 +23,6 @@
 //    a point whose D_t lies on its epipolar line within the frame's noise
 //    (and not inward) is a static point's parallax and is dropped; with
 //    epipolar_below_threshold one across its line is kept under T too.
-//  - The search from P_{t-1} uses the pyramid levels its reach needs: the
-//    background's displacement under G_t plus the fastest own motion
-//    followed, moving_max_speed_pxps times the frame interval (the seed's
-//    pyramidal LK over every level, lk_max_level, at most).
 //  - Predicted starts at G_t(P_{t-1}) (moving_lk_predicted_max_level, off
 //    by default: it gave false tracks over a static scene).
 // (MotionDetectorConfig holds each parameter's evidence.)
@@ -66,9 +62,8 @@ class MovingPoints {
   // F_{t-2}) on the ring's pyramids, then the pruning under G_t; fills the
   // tracked and moving-point counts of `d`. `ego` (nullable): this frame's
   // epipolar test.
-  // dt_s: the frame interval, for the search's reach.
   void measure(ChangedRegions* regions, const FrameRing& ring, const Homography& g_tm1, const Homography& g_t,
-               double fit_rms_px, double dt_s, LkTracker* lk, MotionDiagnostics* d, const EgoRules* ego = nullptr);
+               double fit_rms_px, LkTracker* lk, MotionDiagnostics* d, const EgoRules* ego = nullptr);
 
   // b.iii alone on n correspondences from[i] -> to[i] (ok: nullable, the
   // ones to test); two_interval reads the backward tracks of the last
@@ -83,10 +78,8 @@ class MovingPoints {
   int window_for(int region_short_side_px) const;
   // LK of the candidates from pyramid a to b, one call per window class.
   // `guess` (nullable): the homography whose image of each point is its predicted start.
-  // reach_px: the displacement the search from the unmoved points must follow.
-  int levels_for(int window_px, float reach_px) const;
   int track_by_window(const ChangedRegions::Candidates& from, const FlowPyramid& a, const FlowPyramid& b,
-                      LkTracker* lk, Point2f* to, std::uint8_t* ok, float reach_px, const Homography* guess = nullptr);
+                      LkTracker* lk, Point2f* to, std::uint8_t* ok, const Homography* guess = nullptr);
 
   const MotionDetectorConfig* config_ = nullptr;
   // Per candidate: the LK window, L_t's end in F_t, L_{t-2}'s end in F_{t-2}.
