@@ -138,10 +138,11 @@ struct MotionDetectorConfig {
   // with fewer candidates than min_cluster_points ranks with those). A
   // point's track costs about 30 k x86-64 instructions a pyramid level and
   // direction with the 15 px window (callgrind, budget-check's workload),
-  // 150-170 k over the levels its reach needs, forward and back: 200
-  // points are about 33 M a frame, where the 30 M budget of the whole task
-  // (20 ms at the Pi 4's 1.5e9 instructions/s, docs/timing-budget.md)
-  // would leave room for about 60 after the warp, the corners and the fit.
+  // about 230 k over every level, forward and back (95 M for the 400 of the
+  // worst run): 200 points are up to about 45 M, where the 30 M budget of
+  // the whole task (20 ms at the Pi 4's 1.5e9 instructions/s,
+  // docs/timing-budget.md) would leave room for a few dozen after the
+  // warp, the corners and the background's LK.
   // At 100 vtest_a lost 6 points of recall (walkers and residue regions
   // outnumber the points), at 200 it holds (docs/moving-obstacles.md, "An
   // LK budget"). A cluster needs min_cluster_points points and its box is
