@@ -98,8 +98,8 @@ int LkTracker::track(const FlowPyramid& a, const FlowPyramid& b, const Point2f* 
   if (n <= 0) return 0;
   const cv::Size win(window_px, window_px);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, max_iterations_, epsilon_px_);
-  const bool predicted = guess != nullptr && levels >= 0;
-  const int max_level = predicted ? std::min(levels, levels_) : levels_;
+  const bool predicted = guess != nullptr;
+  const int max_level = levels >= 0 ? std::min(levels, levels_) : levels_;
   const int flags = predicted ? cv::OPTFLOW_USE_INITIAL_FLOW : 0;
   if (predicted) {
     // Forward from the prediction; backward from the point itself, where a

@@ -69,9 +69,9 @@ class LkTracker {
   // LK from pyramid a to b for `n` points (at most cap::kMaxFlowPoints),
   // then back; writes the forward positions and whether each passed both
   // directions and the check; returns how many did. `guess` (nullable):
-  // where each point is expected in b; the search then starts there and
-  // uses `levels` pyramid levels (else every level, from the unmoved
-  // points).
+  // where each point is expected in b; the search then starts there
+  // (else from the unmoved points). `levels` >= 0: the pyramid levels
+  // above the base the search uses (at most the pyramid's); -1: every level.
   int track(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, int n, Point2f* to, std::uint8_t* ok,
             double min_eigen, int window_px, const Point2f* guess = nullptr, int levels = -1);
 
