@@ -95,7 +95,7 @@ struct FaultMonitorConfig {
   // board's own. The host simulation turns this off unless it injects an
   // overrun: its task times are the host's, a loaded workstation's
   // preemption, and a flight must not depend on them (docs/faults.md,
-  // "Detector overrun"; docs/architecture.md, "Determinism").
+  // "Symptoms"; docs/architecture.md, "Determinism").
   bool react_to_overruns = true;
   FrameHealthConfig frame{};
   StateJumpConfig state_jump{};
