@@ -1,6 +1,6 @@
 // See detection_app.hpp: start-up, the mission, the tick. The tasks are in
 // app_perception.cpp (capture, detect, motion, track) and app_decision.cpp
-// (plan, decide, log); the timetable is firmware/task_table.hpp.
+// (plan, decide, log); the timetables are firmware/board_profiles.hpp.
 #include "firmware/detection_app.hpp"
 
 #include "firmware/heap_tuning.hpp"
