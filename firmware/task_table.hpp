@@ -69,8 +69,14 @@ struct TimetableCheck {
   int worst_frame = 0;                 // index in the cycle of the fullest frame
   std::int64_t worst_frame_us = 0;     // its due budgets plus kSchedulerOverhead_us
   std::int64_t frame_allowance_us = 0; // the camera period less kTimetableMargin of it
+  int cycle_frames = 0;                // the least common multiple of the rows' frames_per_run
   constexpr bool ok() const { return error == TimetableError::kOk; }
 };
+
+// Whether the row's task runs on frame `frame` of the cycle.
+constexpr bool due_on_frame(const TaskRow& row, std::int64_t frame) {
+  return frame % row.frames_per_run == row.phase_frames;
+}
 
 constexpr std::int64_t greatest_common_divisor(std::int64_t a, std::int64_t b) {
   while (b != 0) {
@@ -106,10 +112,11 @@ constexpr TimetableCheck check_timetable(const TaskRow* rows, std::size_t count,
   if (!(camera_rate_hz >= 1.0 && camera_rate_hz <= 1000.0)) return {TimetableError::kBadCameraRate};
   const double period_us = 1e6 / camera_rate_hz;
   c.frame_allowance_us = static_cast<std::int64_t>(period_us * (1.0 - kTimetableMargin));
+  c.cycle_frames = static_cast<int>(cycle);
   for (std::int64_t frame = 0; frame < cycle; ++frame) {
     std::int64_t sum = kSchedulerOverhead_us;
     for (std::size_t i = 0; i < count; ++i)
-      if (frame % rows[i].frames_per_run == rows[i].phase_frames) sum += rows[i].budget_us;
+      if (due_on_frame(rows[i], frame)) sum += rows[i].budget_us;
     if (sum > c.worst_frame_us) {
       c.worst_frame_us = sum;
       c.worst_frame = static_cast<int>(frame);

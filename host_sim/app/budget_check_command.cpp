@@ -188,18 +188,14 @@ std::string verdict_text(const BudgetVerdict& v) {
 // worst run assumed on every frame it is due: an upper bound), against the
 // board's frame allowance. False when over.
 bool print_whole_frame(const fw::BoardProfile& board, const std::vector<TaskInstructions>& counts) {
-  int cycle = 1;
-  for (std::size_t i = 0; i < board.row_count; ++i) {
-    const int k = board.rows[i].frames_per_run;
-    cycle = static_cast<int>(cycle / fw::greatest_common_divisor(cycle, k) * k);
-  }
+  const int cycle = fw::check_timetable(board.rows, board.row_count, board.camera_rate_hz).cycle_frames;
   double worst_max = 0, worst_mean = 0;
   int worst_frame = 0;
   for (int frame = 0; frame < cycle; ++frame) {
     double sum_max = 0, sum_mean = 0;
     for (std::size_t i = 0; i < board.row_count; ++i) {
       const fw::TaskRow& row = board.rows[i];
-      if (frame % row.frames_per_run != row.phase_frames) continue;
+      if (!fw::due_on_frame(row, frame)) continue;
       for (const TaskInstructions& c : counts)
         if (c.task == row.name) {
           sum_max += c.max_instr;
