@@ -78,9 +78,11 @@ stage "host-release: ctest without ../shared" env LOOM_DATA_DIR="$no_shared_dir"
   ctest --preset host-release -j "$jobs" --no-tests=error -R '^loom_(unit|memory|integration)_tests' || true
 rmdir "$no_shared_dir" 2>/dev/null || true
 # Instruction counts per task under callgrind for the Pi 4 and Pi 5 boards
-# (docs/timing-budget.md, "Instruction budgets"). Reported only until the
-# detect and motion tasks are cut to the boards' budgets.
-stage "budget-check (callgrind, report)" sh -c "build/release/bin/loom_sim budget-check --jobs $jobs; exit 0"
+# (docs/timing-budget.md, "The gate"): fails on a task or frame more than
+# 5 % above the committed baseline or newly over its budget. detect and
+# motion are over both boards' budgets in the baseline too: printed as
+# known misses until they are cut to fit, then the gate is --gate budget.
+stage "budget-check (callgrind, gate: baseline)" build/release/bin/loom_sim budget-check --jobs "$(( jobs > 2 ? 2 : jobs ))" --gate baseline
 # Under the sanitizers, all but the two rendered-approach shards: the same
 # detector paths run sanitized in closed_loop, replay, dev_data, gap_timing
 # and detector_robustness, and these two cost the stage 2.5 minutes of its

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -15,6 +16,7 @@
 #include "host_sim/app/budget_workload.hpp"
 #include "host_sim/app/callgrind_task_counter.hpp"
 #include "host_sim/app/instruction_budget.hpp"
+#include "host_sim/app/opencv_dispatch_pin.hpp"
 #include "host_sim/app/temp_folder.hpp"
 #include "host_sim/replay/output_files.hpp"
 #include "host_sim/scoring/csv_fields.hpp"
@@ -33,6 +35,8 @@ constexpr OptionSpec kOptions[] = {
     text_option("--profile", "board profiles, comma-separated (firmware/board_profiles.hpp; default pi4,pi5)"),
     text_option("--baseline", "the baseline CSV"),
     flag_option("--update-baseline", "rewrite the baseline with this run's counts"),
+    text_option("--gate", "budget (default: every task and frame within budget) or baseline (nothing worse than the "
+                          "baseline; its misses reported)"),
     text_option("--valgrind", "the valgrind executable"),
     int_option("--jobs", 1, 2, "processes", "boards counted at the same time"),
     text_option("--keep", "a new folder to keep the rendered sets and the callgrind dumps in"),
@@ -93,6 +97,11 @@ int run_workload(const CliArgs& args) {
     return fail("--workload runs under valgrind --tool=callgrind only (budget-check starts it)", 2);
   const fw::BoardProfile* board = fw::find_board_profile(args.get("--profile", "").c_str());
   if (board == nullptr) return fail("--workload needs one --profile", 2);
+  std::string dispatched;
+  if (!opencv_dispatch_at_baseline(&dispatched))
+    return fail("OpenCV under callgrind still dispatches to " + dispatched + " (" + kOpenCvDispatchEnv +
+                    " not set by budget-check?): the counts would depend on the counting host",
+                1);
   const BudgetWorkloadSpec spec = workload_of(*board, args.get_int("--frames", 30));
   const std::string dir = args.get("--dir", "");
   if (dir.empty()) return fail("--workload needs --dir", 2);
@@ -173,25 +182,34 @@ std::vector<TaskInstructions> summarise(const fw::BoardProfile& board, const std
   return out;
 }
 
-std::string verdict_text(const BudgetVerdict& v) {
+std::string verdict_text(const BudgetVerdict& v, BudgetGate gate) {
   if (!v.ran) return "FAIL: did not run";
   std::string text;
-  if (v.over_budget) text += " over budget;";
+  const bool reported_miss = gate == BudgetGate::kBaseline && v.known_miss();
+  if (v.over_budget && !reported_miss) text += v.known_miss() ? " over budget (as the baseline);" : " over budget;";
   if (v.above_baseline) text += " >5% above baseline;";
   if (v.runs_differ) text += " runs differ from baseline;";
-  if (text.empty()) return v.has_baseline ? "ok" : "ok (no baseline)";
+  if (text.empty()) {
+    if (reported_miss) return "over budget, as the baseline (a known miss; --gate baseline)";
+    return v.has_baseline ? "ok" : "ok (no baseline)";
+  }
   return "FAIL:" + text.substr(0, text.size() - 1);
 }
 
 // The fullest frame of the cycle in instructions: per frame index of the
 // timetable's cycle, the sum of the due tasks' longest runs (each task's
-// worst run assumed on every frame it is due: an upper bound), against the
-// board's frame allowance. False when over.
-bool print_whole_frame(const fw::BoardProfile& board, const std::vector<TaskInstructions>& counts) {
-  const int cycle = fw::check_timetable(board.rows, board.row_count, board.camera_rate_hz).cycle_frames;
-  double worst_max = 0, worst_mean = 0;
-  int worst_frame = 0;
-  for (int frame = 0; frame < cycle; ++frame) {
+// worst run assumed on every frame it is due: an upper bound).
+struct FullestFrame {
+  double mean_instr = 0;  // the due tasks' means on that frame
+  double max_instr = 0;   // their longest runs
+  int frame = 0;
+  int cycle_frames = 0;
+};
+
+FullestFrame fullest_frame(const fw::BoardProfile& board, const std::vector<TaskInstructions>& counts) {
+  FullestFrame f;
+  f.cycle_frames = fw::check_timetable(board.rows, board.row_count, board.camera_rate_hz).cycle_frames;
+  for (int frame = 0; frame < f.cycle_frames; ++frame) {
     double sum_max = 0, sum_mean = 0;
     for (std::size_t i = 0; i < board.row_count; ++i) {
       const fw::TaskRow& row = board.rows[i];
@@ -202,34 +220,51 @@ bool print_whole_frame(const fw::BoardProfile& board, const std::vector<TaskInst
           sum_mean += c.mean_instr;
         }
     }
-    if (sum_max > worst_max) {
-      worst_max = sum_max;
-      worst_mean = sum_mean;
-      worst_frame = frame;
+    if (sum_max > f.max_instr) {
+      f.max_instr = sum_max;
+      f.mean_instr = sum_mean;
+      f.frame = frame;
     }
   }
+  return f;
+}
+
+// The fullest frame against the board's frame allowance; with --gate
+// baseline an over-full frame fails only when the baseline's fullest frame
+// fitted. `baseline_counts`: the baseline's rows of this board (may be empty).
+bool print_whole_frame(const fw::BoardProfile& board, const std::vector<TaskInstructions>& counts,
+                       const std::vector<TaskInstructions>& baseline_counts, BudgetGate gate) {
+  const FullestFrame now = fullest_frame(board, counts);
   const double allowance = frame_allowance_instr(board);
-  const bool ok = worst_max <= allowance;
+  const bool over = now.max_instr > allowance;
+  const bool baseline_over = !baseline_counts.empty() && fullest_frame(board, baseline_counts).max_instr > allowance;
+  const bool ok = !over || (gate == BudgetGate::kBaseline && baseline_over);
+  const char* verdict = !over ? "ok"
+                        : ok  ? "over the frame, as the baseline (a known miss; --gate baseline)"
+                              : "FAIL: over the frame";
   std::printf("%-8s %5s %13.0f %13.0f %13.0f %9.1f  %s (frame %d of its %d-frame cycle: the due tasks' means, "
               "their longest runs, the frame's allowance)\n",
-              "frame", "", worst_mean, worst_max, allowance, 100.0 * (allowance - worst_max) / allowance,
-              ok ? "ok" : "FAIL: over the frame", worst_frame, cycle);
+              "frame", "", now.mean_instr, now.max_instr, allowance, 100.0 * (allowance - now.max_instr) / allowance,
+              verdict, now.frame, now.cycle_frames);
   return ok;
 }
 
-// Prints one board's table; false when a task fails.
+// Prints one board's table; false when a task or the frame fails the gate.
 bool print_size(const fw::BoardProfile& board, const std::vector<TaskInstructions>& counts,
-                const std::vector<InstructionBudget>& budgets, const std::vector<BaselineRow>& baseline) {
+                const std::vector<InstructionBudget>& budgets, const std::vector<BaselineRow>& baseline,
+                BudgetGate gate) {
   std::printf("\n%s: instructions per run (x86-64, callgrind Ir; %s, %.3g instructions/s: %s)\n",
               size_name(board).c_str(), board.board, board.instructions_per_s, board.instructions_source);
   std::printf("%-8s %5s %13s %13s %13s %9s %13s %8s %13s %8s  %s\n", "task", "runs", "mean_instr", "max_instr",
               "budget_instr", "margin_%", "base_max", "d_max_%", "base_mean", "d_mean_%", "verdict");
   bool ok = true;
+  std::vector<TaskInstructions> baseline_counts;
   for (const TaskInstructions& c : counts) {
     const InstructionBudget* b = find_budget(budgets, board.name, c.task);
     const BaselineRow* base = find_baseline(baseline, board.name, c.task);
+    if (base != nullptr) baseline_counts.push_back(base->counts);
     const BudgetVerdict v = judge_task(c, *b, base != nullptr ? &base->counts : nullptr);
-    ok = ok && v.ok();
+    ok = ok && v.ok(gate);
     char base_max[32] = "-", base_mean[32] = "-", d_max[32] = "-", d_mean[32] = "-";
     if (base != nullptr) {
       std::snprintf(base_max, sizeof base_max, "%.0f", base->counts.max_instr);
@@ -238,9 +273,11 @@ bool print_size(const fw::BoardProfile& board, const std::vector<TaskInstruction
       std::snprintf(d_mean, sizeof d_mean, "%+.2f", v.mean_change_pct);
     }
     std::printf("%-8s %5d %13.0f %13.0f %13.0f %9.1f %13s %8s %13s %8s  %s\n", c.task.c_str(), c.runs, c.mean_instr,
-                c.max_instr, b->budget_instr, v.margin_pct, base_max, d_max, base_mean, d_mean, verdict_text(v).c_str());
+                c.max_instr, b->budget_instr, v.margin_pct, base_max, d_max, base_mean, d_mean,
+                verdict_text(v, gate).c_str());
   }
-  return print_whole_frame(board, counts) && ok;
+  if (baseline_counts.size() != counts.size()) baseline_counts.clear();  // a partial baseline says nothing of the frame
+  return print_whole_frame(board, counts, baseline_counts, gate) && ok;
 }
 
 }  // namespace
@@ -257,6 +294,9 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
   const bool update = args.has("--update-baseline");
   const std::string valgrind = args.get("--valgrind", "/usr/bin/valgrind");
   const int jobs = args.get_int("--jobs", 1);
+  BudgetGate gate = BudgetGate::kBudget;
+  if (!parse_budget_gate(args.get("--gate", "budget"), &gate))
+    return fail("--gate '" + args.get("--gate", "") + "': takes budget or baseline", 2);
 
   std::string error;
   std::vector<const fw::BoardProfile*> boards;
@@ -290,6 +330,12 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
   std::printf("budget-check: %d frames per set (rendered approach + intruders, procedural textures) for each board, "
               "under %s --tool=callgrind\n",
               frames, valgrind.c_str());
+  // OpenCV's kernels at their SSE2 baseline in the workload (opencv_dispatch_pin.hpp).
+  const std::string pinned = opencv_dispatch_features_above_baseline();
+  if (!pinned.empty() && ::setenv(kOpenCvDispatchEnv, pinned.c_str(), 1) != 0)
+    return fail(std::string("cannot set ") + kOpenCvDispatchEnv, 1);
+  std::printf("OpenCV's kernels counted at its 128-bit SSE2 baseline, as a board's NEON (%s=%s)\n", kOpenCvDispatchEnv,
+              pinned.empty() ? "(nothing above SSE2 here)" : pinned.c_str());
   std::vector<SizeRun> runs(boards.size());
   for (std::size_t i = 0; i < boards.size(); ++i) {
     runs[i].board = boards[i];
@@ -319,7 +365,7 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
     std::vector<CallgrindRun> task_runs;
     if (!read_callgrind_task_runs(runs[i].dir + "/callgrind.out", &task_runs, &error)) return fail(error, 1);
     const std::vector<TaskInstructions> counts = summarise(*runs[i].board, task_runs);
-    all_ok = print_size(*runs[i].board, counts, budgets, baseline) && all_ok;
+    all_ok = print_size(*runs[i].board, counts, budgets, baseline, gate) && all_ok;
     all_counts.insert(all_counts.end(), counts.begin(), counts.end());
   }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -327,8 +373,9 @@ int run_budget_check_command(const CliArgs& args, const char* budgets_dir) {
     if (!write_text_file(baseline_path, format_instruction_baseline(all_counts, frames), &error)) return fail(error, 1);
     std::printf("\nbaseline written: %s\n", baseline_path.c_str());
   }
-  std::printf("\nbudget-check: %s in %.0f s (budgets: the boards' timetables, firmware/board_profiles.hpp; baseline %s)\n",
-              all_ok ? "PASS" : "FAIL", elapsed_s, update ? "rewritten" : baseline_path.c_str());
+  std::printf("\nbudget-check: %s in %.0f s (--gate %s; budgets: the boards' timetables, firmware/board_profiles.hpp; "
+              "baseline %s)\n",
+              all_ok ? "PASS" : "FAIL", elapsed_s, to_string(gate), update ? "rewritten" : baseline_path.c_str());
   return all_ok ? 0 : 1;
 }
 

@@ -45,6 +45,15 @@ constexpr double kMaxRuns = 1e7;
 
 }  // namespace
 
+const char* to_string(BudgetGate gate) { return gate == BudgetGate::kBaseline ? "baseline" : "budget"; }
+
+bool parse_budget_gate(const std::string& text, BudgetGate* gate) {
+  if (text == "budget") *gate = BudgetGate::kBudget;
+  else if (text == "baseline") *gate = BudgetGate::kBaseline;
+  else return false;
+  return true;
+}
+
 BudgetVerdict judge_task(const TaskInstructions& measured, const InstructionBudget& budget,
                          const TaskInstructions* baseline, double tolerance_pct, double noise_floor_instr) {
   BudgetVerdict v;
@@ -54,6 +63,7 @@ BudgetVerdict judge_task(const TaskInstructions& measured, const InstructionBudg
   if (baseline != nullptr) {
     v.has_baseline = true;
     v.runs_differ = baseline->runs != measured.runs;
+    v.baseline_over_budget = baseline->max_instr > budget.budget_instr;
     v.mean_change_pct = change_pct(measured.mean_instr, baseline->mean_instr);
     v.max_change_pct = change_pct(measured.max_instr, baseline->max_instr);
     v.above_baseline = regressed(measured.mean_instr, baseline->mean_instr, tolerance_pct, noise_floor_instr) ||

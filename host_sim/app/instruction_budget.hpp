@@ -57,17 +57,37 @@ struct BaselineRow {
   int frames_per_set = 0;
 };
 
+// What fails budget-check (its --gate):
+//  kBudget    every task's longest run within its budget and the fullest
+//             frame within the board's, and nothing worse than the baseline;
+//  kBaseline  nothing worse than the baseline: a task or frame over budget
+//             fails only when the baseline's was within it (a new miss),
+//             besides the 5 % rule; the misses the baseline already has are
+//             printed as such. CI's gate while detect and motion are over
+//             the boards' budgets: a change that adds work fails, the known
+//             misses do not hide every other result (docs/timing-budget.md,
+//             "The gate").
+enum class BudgetGate { kBudget, kBaseline };
+const char* to_string(BudgetGate gate);
+// "budget" or "baseline"; false for anything else.
+bool parse_budget_gate(const std::string& text, BudgetGate* gate);
+
 // What the gate says about one task at one size.
 struct BudgetVerdict {
   bool ran = false;             // the task ran at least once
   bool over_budget = false;     // the longest run is above the budget
   bool has_baseline = false;
+  bool baseline_over_budget = false;  // the baseline's longest run was above the budget too
   bool above_baseline = false;  // mean or max more than the tolerance (and the floor) above the baseline
   bool runs_differ = false;     // another run count than the baseline's: another workload
   double margin_pct = 0;        // (budget - max) / budget x 100; negative when over
   double mean_change_pct = 0;   // (mean - baseline mean) / baseline mean x 100
   double max_change_pct = 0;
-  bool ok() const { return ran && !over_budget && !above_baseline && !runs_differ; }
+  bool known_miss() const { return over_budget && baseline_over_budget; }
+  bool ok(BudgetGate gate = BudgetGate::kBudget) const {
+    const bool budget_ok = !over_budget || (gate == BudgetGate::kBaseline && known_miss());
+    return ran && budget_ok && !above_baseline && !runs_differ;
+  }
 };
 
 // The verdict for `measured` against its budget and (nullable) baseline.

@@ -97,6 +97,39 @@ TEST_CASE("budget-check verdict: changes under the noise floor pass, other run c
   CHECK_FALSE(loom::host::judge_task(counts(0, 0, 0), b, nullptr).ok());
 }
 
+TEST_CASE("budget-check --gate baseline: a miss the baseline has is reported, a new miss or a regression fails") {
+  using loom::host::BudgetGate;
+  const InstructionBudget b = budget(30e6);
+  const TaskInstructions over_base = counts(45e6, 52e6);
+  // Over budget as the baseline, within 5 %: fails the budget gate only.
+  BudgetVerdict v = loom::host::judge_task(counts(45e6, 52e6), b, &over_base);
+  CHECK(v.over_budget);
+  CHECK(v.baseline_over_budget);
+  CHECK(v.known_miss());
+  CHECK_FALSE(v.ok(BudgetGate::kBudget));
+  CHECK(v.ok(BudgetGate::kBaseline));
+  // The same miss 10 % worse: fails both.
+  v = loom::host::judge_task(counts(49.5e6, 57.2e6), b, &over_base);
+  CHECK(v.above_baseline);
+  CHECK_FALSE(v.ok(BudgetGate::kBaseline));
+  // A task the baseline had within budget, now over it by less than 5 %: a new miss.
+  const TaskInstructions within_base = counts(28e6, 29.5e6);
+  v = loom::host::judge_task(counts(28e6, 30.5e6), b, &within_base);
+  CHECK_FALSE(v.above_baseline);
+  CHECK_FALSE(v.known_miss());
+  CHECK_FALSE(v.ok(BudgetGate::kBaseline));
+  // Without a baseline an over-budget task is never a known miss.
+  CHECK_FALSE(loom::host::judge_task(counts(45e6, 52e6), b, nullptr).ok(BudgetGate::kBaseline));
+  // Names.
+  BudgetGate gate = BudgetGate::kBudget;
+  CHECK(loom::host::parse_budget_gate("baseline", &gate));
+  CHECK(gate == BudgetGate::kBaseline);
+  CHECK(std::string(loom::host::to_string(gate)) == "baseline");
+  CHECK(loom::host::parse_budget_gate("budget", &gate));
+  CHECK(gate == BudgetGate::kBudget);
+  CHECK_FALSE(loom::host::parse_budget_gate("report-only", &gate));
+}
+
 TEST_CASE("budget-check budgets: each row of a board's timetable at its instructions per second; the frame's allowance") {
   const loom::fw::BoardProfile& pi4 = loom::fw::board_profile(loom::fw::BoardId::kPi4);
   const std::vector<InstructionBudget> rows = loom::host::budgets_of_profile(pi4);
