@@ -13,9 +13,10 @@ namespace {
 
 // Serial hash steps per unit of the option. One step is about 9
 // instructions (x86-64, -O2, measured by budget-check: N = 10 added 9.0 M
-// instructions to every detect run), and detect's mean is about 45-48 M
-// instructions at both 320x240 and 640x480, so N adds about 2 N % to
-// detect's mean (+19 % and +20 % at N = 10, docs/timing-budget.md).
+// instructions to every detect run), and detect's mean is about 63 M
+// instructions on the Pi 4's table (OpenCV counted at SSE2), so N adds
+// about 1.4 N % to detect's mean (+14.3 % at N = 10, docs/timing-budget.md,
+// "A deliberately slowed build fails the gate").
 constexpr long kSlowdownStepsPerPercent = 100000;
 
 }  // namespace
