@@ -93,38 +93,70 @@ void LkTracker::init(const MotionDetectorConfig& config, int width_px, int heigh
   observer_ = nullptr;
 }
 
-int LkTracker::track(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, int n, Point2f* to,
-                     std::uint8_t* ok, double min_eigen, int window_px, const Point2f* guess, int levels) {
+int LkTracker::track_forward(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, int n, Point2f* to,
+                             std::uint8_t* ok, double min_eigen, int window_px, const Point2f* guess, int levels) {
   if (n <= 0) return 0;
   const cv::Size win(window_px, window_px);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, max_iterations_, epsilon_px_);
-  const bool predicted = guess != nullptr;
   const int max_level = levels >= 0 ? std::min(levels, levels_) : levels_;
-  const int flags = predicted ? cv::OPTFLOW_USE_INITIAL_FLOW : 0;
-  if (predicted) {
-    // Forward from the prediction; backward from the point itself, where a
-    // consistent track must return.
-    std::memcpy(to, guess, sizeof(Point2f) * std::size_t(n));
-    std::memcpy(back_, from, sizeof(Point2f) * std::size_t(n));
-  }
-  cv::Mat from_mat = points_mat(from, n), to_mat = points_mat(to, n), back_mat = points_mat(back_, n);
-  cv::Mat fwd(n, 1, CV_8UC1, status_fwd_), bwd(n, 1, CV_8UC1, status_bwd_), err(n, 1, CV_32FC1, error_);
+  const bool predicted = guess != nullptr;
+  if (predicted) std::memcpy(to, guess, sizeof(Point2f) * std::size_t(n));
+  cv::Mat from_mat = points_mat(from, n), to_mat = points_mat(to, n);
+  cv::Mat fwd(n, 1, CV_8UC1, status_fwd_), err(n, 1, CV_32FC1, error_);
   {
     ForeignCallScope scope(observer_);
-    cv::calcOpticalFlowPyrLK(a.mats, b.mats, from_mat, to_mat, fwd, err, win, max_level, criteria, flags, min_eigen);
-    cv::calcOpticalFlowPyrLK(b.mats, a.mats, to_mat, back_mat, bwd, err, win, max_level, criteria, flags, min_eigen);
+    cv::calcOpticalFlowPyrLK(a.mats, b.mats, from_mat, to_mat, fwd, err, win, max_level, criteria,
+                             predicted ? cv::OPTFLOW_USE_INITIAL_FLOW : 0, min_eigen);
   }
-  const float fb2 = static_cast<float>(forward_backward_max_px_ * forward_backward_max_px_);
   const float max_x = static_cast<float>(width_px_ - 1), max_y = static_cast<float>(height_px_ - 1);
   int kept = 0;
   for (int i = 0; i < n; ++i) {
     const Point2f& q = to[i];
     const bool inside = q.x >= 0 && q.y >= 0 && q.x <= max_x && q.y <= max_y;
-    ok[i] = static_cast<std::uint8_t>(status_fwd_[i] != 0 && status_bwd_[i] != 0 && inside &&
-                                      distance_squared(back_[i], from[i]) <= fb2);
+    ok[i] = static_cast<std::uint8_t>(status_fwd_[i] != 0 && inside);
     kept += ok[i];
   }
   return kept;
+}
+
+int LkTracker::check_back(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, const Point2f* to, int n,
+                          std::uint8_t* ok, double min_eigen, int window_px, bool predicted, int levels) {
+  // The points to check, gathered: OpenCV tracks each point on its own, so
+  // a subset gives each of its points the result it has in the whole set.
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (ok[i] != 0) {
+      sub_index_[m] = i;
+      sub_to_[m] = to[i];
+      back_[m] = from[i];  // the start when predicted: the point itself
+      ++m;
+    }
+  if (m == 0) return 0;
+  const cv::Size win(window_px, window_px);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, max_iterations_, epsilon_px_);
+  const int max_level = levels >= 0 ? std::min(levels, levels_) : levels_;
+  cv::Mat to_mat = points_mat(sub_to_, m), back_mat = points_mat(back_, m);
+  cv::Mat bwd(m, 1, CV_8UC1, status_bwd_), err(m, 1, CV_32FC1, error_);
+  {
+    ForeignCallScope scope(observer_);
+    cv::calcOpticalFlowPyrLK(b.mats, a.mats, to_mat, back_mat, bwd, err, win, max_level, criteria,
+                             predicted ? cv::OPTFLOW_USE_INITIAL_FLOW : 0, min_eigen);
+  }
+  const float fb2 = static_cast<float>(forward_backward_max_px_ * forward_backward_max_px_);
+  int kept = 0;
+  for (int k = 0; k < m; ++k) {
+    const int i = sub_index_[k];
+    ok[i] = static_cast<std::uint8_t>(status_bwd_[k] != 0 && distance_squared(back_[k], from[i]) <= fb2);
+    kept += ok[i];
+  }
+  return kept;
+}
+
+int LkTracker::track(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, int n, Point2f* to,
+                     std::uint8_t* ok, double min_eigen, int window_px, const Point2f* guess, int levels) {
+  if (n <= 0) return 0;
+  track_forward(a, b, from, n, to, ok, min_eigen, window_px, guess, levels);
+  return check_back(a, b, from, to, n, ok, min_eigen, window_px, guess != nullptr, levels);
 }
 
 }  // namespace loom

@@ -74,6 +74,19 @@ class LkTracker {
   // above the base the search uses (at most the pyramid's); -1: every level.
   int track(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, int n, Point2f* to, std::uint8_t* ok,
             double min_eigen, int window_px, const Point2f* guess = nullptr, int levels = -1);
+  // track() in its two halves, for a caller that needs the check on only
+  // some of its tracks (moving_points.hpp): the forward pass alone (ok[i]:
+  // LK's status and the end inside the image), then the check on the
+  // tracks whose ok[i] is set (cleared where the track back fails or ends
+  // farther than forward_backward_max_px from its start; `predicted`: the
+  // backward search starts at from[i], as track() does with a guess). A
+  // point's result does not depend on the other points of the call, so
+  // track_forward + check_back on a subset gives that subset what track()
+  // gives it. Both return how many ok[] they leave set.
+  int track_forward(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, int n, Point2f* to,
+                    std::uint8_t* ok, double min_eigen, int window_px, const Point2f* guess = nullptr, int levels = -1);
+  int check_back(const FlowPyramid& a, const FlowPyramid& b, const Point2f* from, const Point2f* to, int n,
+                 std::uint8_t* ok, double min_eigen, int window_px, bool predicted, int levels = -1);
 
  private:
   int max_iterations_ = 20;
@@ -82,8 +95,11 @@ class LkTracker {
   int width_px_ = 0, height_px_ = 0;
   int levels_ = 0;
   ForeignCallObserver* observer_ = nullptr;
-  // Scratch: back-tracked points, OpenCV's status and error per point.
+  // Scratch: back-tracked points, OpenCV's status and error per point; the
+  // gathered subset of check_back (its forward ends and their indices).
   Point2f back_[cap::kMaxFlowPoints] = {};
+  Point2f sub_to_[cap::kMaxFlowPoints] = {};
+  int sub_index_[cap::kMaxFlowPoints] = {};
   std::uint8_t status_fwd_[cap::kMaxFlowPoints] = {};
   std::uint8_t status_bwd_[cap::kMaxFlowPoints] = {};
   float error_[cap::kMaxFlowPoints] = {};

@@ -53,7 +53,8 @@ struct MotionDiagnostics {
   // left untracked (ChangedRegions::keep_within_budget: each region's
   // strongest kept first); 0 on a frame within the budget.
   int candidates_over_budget = 0;
-  int candidates_tracked = 0;  // passed LK and the forward-backward check
+  int candidates_tracked = 0;  // passed LK forward (status, end inside the image)
+  int candidates_checked = 0;  // of those, the ones the pruning needed the forward-backward check for
   int moving_points = 0;       // kept by the pruning test
   int clusters = 0;            // with at least min_cluster_points
   int clusters_dropped = 0;    // beyond cap::kMaxMotionClusters (the smallest)
@@ -65,8 +66,8 @@ struct MotionDiagnostics {
   bool derotated = false;          // rule 1: corners started from the measured rotation
   bool epipolar = false;           // rule 2: a focus and the frame's noise across the lines
   double epipolar_noise_px = 0;    // sigma_n, the inliers' RMS residual across their lines
-  int epipolar_static = 0;         // points on B on their epipolar lines: parallax, dropped
-  int epipolar_moving = 0;         // points on B across their lines beyond the noise
+  int epipolar_static = 0;         // points on B on their epipolar lines: parallax, dropped (forward tracks)
+  int epipolar_moving = 0;         // points on B across their lines beyond the noise (forward tracks)
 };
 
 }  // namespace loom

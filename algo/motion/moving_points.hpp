@@ -8,7 +8,12 @@
 // Departures from the seed, and why:
 //  - The points on B get the same forward-backward check as the background
 //    corners (the seed applies it to a.ii only): on a low-texture pixel LK
-//    converges anywhere, and a wrong L_t would pass the pruning test.
+//    converges anywhere, and a wrong L_t would pass the pruning test. It
+//    runs only on the tracks the pruning test would keep: one it drops is
+//    dropped either way, so the kept points are those of checking every
+//    track, for the backward pass of the few (docs/moving-obstacles.md,
+//    "An LK budget"). The epipolar counters (diagnostics) then count
+//    forward tracks, before the check.
 //  - The LK window of a point is the shorter side of its changed region of
 //    B, in three classes from moving_lk_min_window_px to moving_lk_window_px
 //    (a small drone's window is then mostly object; a point on no region
@@ -68,18 +73,39 @@ class MovingPoints {
   // b.iii alone on n correspondences from[i] -> to[i] (ok: nullable, the
   // ones to test); two_interval reads the backward tracks of the last
   // measure(). fit_rms_px: the background fit's, for difference_noise_sigmas.
+  // count_epipolar: whether it adds to the epipolar counters of `d`
+  // (measure() counts them itself, over the forward tracks).
   void prune(const Homography& g_t, const Point2f* from, const Point2f* to, const std::uint8_t* ok, int n,
-             bool two_interval, double fit_rms_px, MotionDiagnostics* d, const EgoRules* ego = nullptr);
+             bool two_interval, double fit_rms_px, MotionDiagnostics* d, const EgoRules* ego = nullptr,
+             bool count_epipolar = true);
 
   const KeptPoints& kept() const { return kept_; }
 
  private:
   static constexpr std::size_t kPoints = static_cast<std::size_t>(cap::kMaxMovingPoints);
   int window_for(int region_short_side_px) const;
-  // LK of the candidates from pyramid a to b, one call per window class.
-  // `guess` (nullable): the homography whose image of each point is its predicted start.
-  int track_by_window(const ChangedRegions::Candidates& from, const FlowPyramid& a, const FlowPyramid& b,
-                      LkTracker* lk, Point2f* to, std::uint8_t* ok, const Homography* guess = nullptr);
+  // One LK pass over the candidates from pyramid a to b, one call per
+  // window class: kForward writes to[] and ok[] (LkTracker::track_forward),
+  // kCheck checks the tracks whose ok[] is set (LkTracker::check_back).
+  // `guess` (nullable): the homography whose image of each point is its
+  // predicted start (kCheck: the backward search then starts at the point).
+  // Returns how many ok[] the pass leaves set.
+  enum class Pass { kForward, kCheck };
+  int by_window(const ChangedRegions::Candidates& from, const FlowPyramid& a, const FlowPyramid& b, LkTracker* lk,
+                Point2f* to, std::uint8_t* ok, const Homography* guess, Pass pass);
+  // What b.iii does with one point if its track is kept: the counters it
+  // moves and whether, and as what, it is kept (the two-interval test reads
+  // back_ and back_ok_ of point i).
+  struct PruneOutcome {
+    bool counts_static = false;  // MotionDiagnostics::epipolar_static
+    bool counts_moving = false;  // MotionDiagnostics::epipolar_moving
+    bool keep = false;
+    KeptPoint point;
+  };
+  PruneOutcome judge(const Homography& g_t, const Point2f& p, const Point2f& l, int i, bool two_interval, float t,
+                     const EgoRules* ego) const;
+  // T of this frame (px^2): the configured one, or the fit's noise.
+  float threshold_px2(double fit_rms_px) const;
 
   const MotionDetectorConfig* config_ = nullptr;
   // Per candidate: the LK window, L_t's end in F_t, L_{t-2}'s end in F_{t-2}.
