@@ -23,6 +23,7 @@ bool ChangedRegions::init(const MotionDetectorConfig& config, const ProcessingGe
   b_threshold_ = config.b_threshold;
   budget_ = std::min(config.moving_lk_points_per_frame, cap::kMaxMovingPoints);
   min_cluster_points_ = config.min_cluster_points;
+  per_region_ = config.moving_lk_points_per_region;
   const int cell = geometry.cell_px;
   min_changed_per_cell_ = std::max(1, static_cast<int>(std::ceil(config.changed_cell_min_fraction * cell * cell)));
   const int w = geometry.width_px, h = geometry.height_px;
@@ -63,11 +64,14 @@ void ChangedRegions::find(MotionDiagnostics* d) {
 // B. So a small object next to a large one keeps its points (a cluster
 // needs min_cluster_points of them) while a large region, whose box is its
 // own extent, gives up the redundant ones; a region with fewer candidates
-// than a cluster needs ranks with the candidates on no region. The kept candidates stay in cell
-// order; the number left out is counted (candidates_over_budget).
+// than a cluster needs ranks with the candidates on no region. A region
+// gives at most moving_lk_points_per_region candidates, its strongest,
+// even when the budget has room (counted: candidates_over_region_cap).
+// The kept candidates stay in cell order; the number the budget left out
+// is counted (candidates_over_budget).
 void ChangedRegions::keep_within_budget(MotionDiagnostics* d) {
   const int n = static_cast<int>(candidates_.size());
-  if (budget_ <= 0 || n <= budget_) return;
+  if (budget_ <= 0 || (n <= budget_ && per_region_ <= 0)) return;
   // Pass 1: per candidate its region (-1: none), ordered by region, then
   // the stronger B first; the position within its region is its rank.
   for (int i = 0; i < n; ++i) {
@@ -100,8 +104,17 @@ void ChangedRegions::keep_within_budget(MotionDiagnostics* d) {
     if (a.weakness != b.weakness) return a.weakness < b.weakness;
     return a.index < b.index;
   });
+  // Past its region's cap a candidate is not tracked (counted); the
+  // budget's worth of the others by rank.
   std::uint8_t keep[cap::kMaxMovingPoints] = {};
-  for (int i = 0; i < budget_; ++i) keep[order_[i].index] = 1;
+  int over_cap = 0;
+  for (int i = 0, kept = 0; i < n; ++i) {
+    const bool capped = per_region_ > 0 && order_[i].rank < kNoRegion && order_[i].rank >= per_region_;
+    over_cap += capped ? 1 : 0;
+    if (capped || kept >= budget_) continue;
+    keep[order_[i].index] = 1;
+    ++kept;
+  }
   int k = 0;
   for (int i = 0; i < n; ++i)
     if (keep[i] != 0) {
@@ -109,7 +122,8 @@ void ChangedRegions::keep_within_budget(MotionDiagnostics* d) {
       candidate_b_[k++] = candidate_b_[i];
     }
   candidates_.resize(std::size_t(k));
-  d->candidates_over_budget = n - k;
+  d->candidates_over_region_cap = over_cap;
+  d->candidates_over_budget = n - k - over_cap;
 }
 
 // b.ii: one candidate per cell of B_{t-1}, its strongest pixel above the

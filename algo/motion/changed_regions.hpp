@@ -99,6 +99,7 @@ class ChangedRegions {
   std::uint8_t candidate_b_[cap::kMaxMovingPoints] = {};  // B at each candidate
   int budget_ = cap::kMaxMovingPoints;                    // moving_lk_points_per_frame
   int min_cluster_points_ = 3;                            // MotionDetectorConfig::min_cluster_points
+  int per_region_ = 0;                                    // moving_lk_points_per_region
   // keep_within_budget's order: the region (-1: none), the rank within it,
   // 255 - B, the candidate's index.
   struct BudgetKey {

@@ -39,7 +39,7 @@ bool config_valid(const MotionDetectorConfig& c) {
          c.fit.min_inliers >= 4 && c.camera.fx_px >= 0 && c.camera.fy_px >= 0 && c.ego_derotated_max_level >= -1 &&
          c.ego_derotated_max_level <= 7 && c.epipolar_noise_sigmas > 0 && c.ego_velocity_noise_mps >= 0 &&
          c.epipolar_max_direction_sigma_rad > 0 && c.prediction_fallback_inlier_ratio >= 0 &&
-         c.prediction_fallback_inlier_ratio <= 1 && c.moving_lk_points_per_frame >= 1 && c.corner_detection_level >= 0 && c.corner_detection_level <= 3;
+         c.prediction_fallback_inlier_ratio <= 1 && c.moving_lk_points_per_frame >= 1 && c.moving_lk_points_per_region >= 0 && c.corner_detection_level >= 0 && c.corner_detection_level <= 3;
 }
 
 bool size_valid(int w, int h) {

@@ -149,6 +149,21 @@ struct MotionDetectorConfig {
   // the extent of its changed region, so a large region gives up its
   // redundant points first.
   int moving_lk_points_per_frame = 200;
+  // At most this many points of one changed region are tracked, its
+  // strongest B (ChangedRegions::keep_within_budget), however much of the
+  // budget is left: a region's points measure one motion and its box is
+  // the region's own extent, so past a few dozen more points add cost, not
+  // evidence. Where the camera moves, B holds large regions (residue of the
+  // fit, a near object's parallax) whose hundreds of candidates filled the
+  // budget: the Pi 4's longest motion run 125 -> 90 M instructions.
+  // Measured over the rendered set (5 seeds x 8 sequences, static scenes)
+  // and vtest_a at 12, 16, 24, 32, 48 and no cap: 12 lost continuity
+  // (worst seed 0.545 -> 0.385) and vtest_a recall (0.835 -> 0.825); 24
+  // lost the object crossing its epipolar line in test_motion_ego.cpp (8
+  // of 11 frames) where it shares a region with the wall's parallax; from
+  // 32 up every seed's MOTA is the uncapped one's within 0.01
+  // (docs/moving-obstacles.md, "An LK budget"). 0: no cap.
+  int moving_lk_points_per_region = 32;
   // --- b.iii: pruning by motion difference. ---
   // T in ||g_t - L_t||^2 > T (px^2 per frame^2, in pixels of the
   // processing level). sqrt(T) = 1 px/frame is

@@ -53,6 +53,7 @@ struct MotionDiagnostics {
   // left untracked (ChangedRegions::keep_within_budget: each region's
   // strongest kept first); 0 on a frame within the budget.
   int candidates_over_budget = 0;
+  int candidates_over_region_cap = 0;  // not tracked: past their changed region's cap (moving_lk_points_per_region)
   int candidates_tracked = 0;  // passed LK forward (status, end inside the image)
   int candidates_checked = 0;  // of those, the ones the pruning needed the forward-backward check for
   int moving_points = 0;       // kept by the pruning test

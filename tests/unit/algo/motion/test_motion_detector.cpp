@@ -387,13 +387,58 @@ Image render_two_patches(int w, int h, int k) {
   return image;
 }
 
+// Frame k of render_two_patches: adds 1 to *small / *large when a
+// detection holds the small / the large patch's centre.
+void count_two_patches(const MotionDetections& detections, int k, int* small, int* large) {
+  bool s = false, l = false;
+  for (const MotionDetection& det : detections) {
+    s = s || contains(det, 156.0, 26.0 + 3.0 * k);
+    l = l || contains(det, 40.0 + 3.0 * k, 50.0);
+  }
+  *small += s;
+  *large += l;
+}
+
 }  // namespace
+
+TEST_CASE("the per-region cap of the points on B: a large region gives its strongest few, counted; a small one keeps all") {
+  constexpr int kW = 192, kH = 144;
+  MotionDetectorConfig uncapped, capped;
+  uncapped.moving_lk_points_per_frame = capped.moving_lk_points_per_frame = cap::kMaxMovingPoints;
+  uncapped.moving_lk_points_per_region = 0;
+  capped.moving_lk_points_per_region = 8;  // under the large patch's candidates, over the small one's
+  Fixture all(kW, kH, uncapped), f(kW, kH, capped);
+  int small_found = 0, large_found = 0, frames = 0, capped_frames = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Image frame = render_two_patches(kW, kH, k);
+    all.step(frame, k / 30.0);
+    const MotionFrameStatus status = f.step(frame, k / 30.0);
+    if (k < 2) continue;
+    REQUIRE_MESSAGE(status == MotionFrameStatus::kOk, to_string(status));
+    ++frames;
+    const MotionDiagnostics& d = f.diagnostics;
+    CHECK(all.diagnostics.candidates_over_region_cap == 0);
+    CHECK(d.candidates_over_budget == 0);
+    // Every candidate is tracked or counted.
+    const int uncapped_tracked = all.diagnostics.candidates - all.diagnostics.candidates_dropped;
+    const int capped_tracked = d.candidates - d.candidates_dropped - d.candidates_over_region_cap;
+    CHECK(d.candidates == all.diagnostics.candidates);
+    CHECK(capped_tracked < uncapped_tracked);
+    capped_frames += d.candidates_over_region_cap > 0;
+    count_two_patches(f.detections, k, &small_found, &large_found);
+  }
+  CHECK(capped_frames == frames);
+  // Both objects are still reported: the large one's box is its region's extent.
+  CHECK(small_found >= frames - 1);
+  CHECK(large_found >= frames - 1);
+}
 
 TEST_CASE("the LK budget of the points on B: more candidates than the budget track exactly the budget, the same ones every run, counted, and a small object keeps its points") {
   constexpr int kW = 192, kH = 144;
   MotionDetectorConfig unbounded, bounded;
   unbounded.moving_lk_points_per_frame = cap::kMaxMovingPoints;
   bounded.moving_lk_points_per_frame = 12;  // under the large patch's candidates alone
+  unbounded.moving_lk_points_per_region = bounded.moving_lk_points_per_region = 0;  // the frame's budget alone
   Fixture all(kW, kH, unbounded), f(kW, kH, bounded), again(kW, kH, bounded);
   int over_budget_frames = 0, small_found = 0, large_found = 0, frames = 0;
   for (int k = 0; k < 8; ++k) {
@@ -423,13 +468,7 @@ TEST_CASE("the LK budget of the points on B: more candidates than the budget tra
     }
     // The small patch, next to a large region that alone fills the budget,
     // keeps enough points to be reported (each region's strongest first).
-    bool small = false, large = false;
-    for (const MotionDetection& det : f.detections) {
-      small = small || contains(det, 156.0, 26.0 + 3.0 * k);
-      large = large || contains(det, 40.0 + 3.0 * k, 50.0);
-    }
-    small_found += small;
-    large_found += large;
+    count_two_patches(f.detections, k, &small_found, &large_found);
   }
   CHECK(over_budget_frames == frames);
   CHECK(f.detector->over_budget_frames() == static_cast<std::uint32_t>(frames));
