@@ -1,5 +1,6 @@
 // See grid_descriptor.hpp (a departure from seed 000, section 3.1).
 #include "algo/expansion/grid_descriptor.hpp"
+#include "algo/expansion/fast_atan2.hpp"
 #include "core/math_constants.hpp"
 
 #include <algorithm>
@@ -17,21 +18,6 @@ static_assert((kBins & (kBins - 1)) == 0, "bins wrap by masking");
 static_assert(kCells * kCells * kBins == kGridDescriptorBytes, "Lowe's layout");
 constexpr float kWindowPerSize = 6.0f;  // SIFT: 4 cells x 3 sigma, sigma = size / 2
 constexpr int kMinLevelSide = 4;        // coarser levels are not built
-
-// atan2 in [-pi, pi], max error about 0.005 rad: enough to split 8 bins.
-// Branch-free (the selects are arithmetic): gradient directions are random
-// from sample to sample, so branches would be mispredicted half the time.
-float fast_atan2(float y, float x) {
-  const float ax = std::fabs(x), ay = std::fabs(y);
-  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
-  const float a = mn / (mx + 1e-30f);
-  const float s = a * a;
-  float r = ((-0.0464964749f * s + 0.15931422f) * s - 0.327622764f) * s * a + a;
-  const float steep = static_cast<float>(ay > ax), left = static_cast<float>(x < 0);
-  r += steep * (0.5f * kPi_f - 2.0f * r);
-  r += left * (kPi_f - 2.0f * r);
-  return std::copysign(r, y);
-}
 
 // Per grid row / column: the separable Gaussian weight (sigma = half the
 // window, as SIFT) and the bilinear split between the two nearest cell centres.
