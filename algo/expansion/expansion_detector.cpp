@@ -71,6 +71,18 @@ std::size_t ExpansionDetector::arena_bytes_needed(const ExpansionDetectorConfig&
   std::size_t bytes = std::size_t(cap::kFeatureHistoryFrames) * frame_storage_bytes();
   // The grid descriptor's pyramid, sized for the whole image (the ROI is smaller).
   if (uses_grid_descriptor(config)) bytes += box_pyramid_floats(width_px, height_px) * sizeof(float) + 64;
+  if (FeatureFrontend::uses_own_detector(config.features)) {
+    // The scale space of the image described: the ROI, reduced as init() reduces it.
+    const PixelRect roi = diagonal_fov_roi(
+        intrinsics_from_diagonal_fov(std::max(width_px, 1), std::max(height_px, 1), config.camera_fov_diag_deg),
+        config.roi_fov_diag_deg);
+    const int factor = downscale_factor(roi.width, config.max_describe_width_px);
+    bytes += DogDetector::storage_floats(std::max(roi.width / factor, 1), std::max(roi.height / factor, 1),
+                                         FeatureFrontend::dog_config(config.features)) *
+                 sizeof(float) + 64;
+    bytes += (DogDetector::candidate_storage(cap::kMaxKeypointsPerFrame) + std::size_t(cap::kMaxKeypointsPerFrame)) *
+                 sizeof(DogKeypoint) + 128;
+  }
   bytes += std::size_t(cap::kMaxMatches) * (sizeof(FeatureMatch) + sizeof(float) + sizeof(std::int16_t)) + 64;
   if (paper_mode(config)) bytes += frame_storage_bytes() + std::size_t(width_px) * std::size_t(height_px) + 64;
   bytes += std::size_t(width_px) * std::size_t(height_px) / 4 + 64;  // reduced ROI (factor >= 2 when used)
@@ -141,7 +153,17 @@ bool ExpansionDetector::init(const ExpansionDetectorConfig& config, int width_px
     pyramid = arena->allocate_array<float>(box_pyramid_floats(described_w, described_h));
     if (pyramid.empty()) return false;
   }
-  if (!frontend_.init(config_.features, mat_allocator, pyramid)) return false;
+  DogBuffers dog;
+  if (FeatureFrontend::uses_own_detector(config_.features)) {
+    dog.width_px = described_w;
+    dog.height_px = described_h;
+    dog.scale_space = arena->allocate_array<float>(
+        DogDetector::storage_floats(described_w, described_h, FeatureFrontend::dog_config(config_.features)));
+    dog.candidates = arena->allocate_array<DogKeypoint>(DogDetector::candidate_storage(cap::kMaxKeypointsPerFrame));
+    dog.kept = arena->allocate_array<DogKeypoint>(cap::kMaxKeypointsPerFrame);
+    if (dog.scale_space.empty() || dog.candidates.empty() || dog.kept.empty()) return false;
+  }
+  if (!frontend_.init(config_.features, mat_allocator, pyramid, dog)) return false;
   for (FeatureFrame& f : ring_)
     if (!carve_frame(arena, &f)) return false;
   matches_ = arena->allocate_array<FeatureMatch>(cap::kMaxMatches);

@@ -19,8 +19,18 @@ const char* to_string(FeatureKind kind) {
   return "?";
 }
 
-bool FeatureFrontend::init(const FeatureConfig& config, cv::MatAllocator* mat_allocator, Span<float> pyramid_storage) {
+DogConfig FeatureFrontend::dog_config(const FeatureConfig& config) {
+  DogConfig d;
+  d.layers_per_octave = config.sift_octave_layers;
+  d.contrast_threshold = config.sift_contrast_threshold;
+  d.edge_threshold = config.sift_edge_threshold;
+  return d;  // base sigma 1.6 and input sigma 0.5: cv::SIFT's
+}
+
+bool FeatureFrontend::init(const FeatureConfig& config, cv::MatAllocator* mat_allocator, Span<float> pyramid_storage,
+                           const DogBuffers& dog) {
   config_ = config;
+  own_detector_ = uses_own_detector(config);
   pyramid_storage_ = pyramid_storage;
   grid_ = config.kind == FeatureKind::kSift && config.sift_descriptor == SiftDescriptor::kGridHistogram;
   config_.max_keypoints = std::clamp(config.max_keypoints, 8, cap::kMaxKeypointsPerFrame);
@@ -50,6 +60,12 @@ bool FeatureFrontend::init(const FeatureConfig& config, cv::MatAllocator* mat_al
   }
   if (detector_.empty() || descriptor_bytes_ > cap::kMaxDescriptorBytes) return false;
   if (grid_ && pyramid_storage_.empty()) return false;
+  if (own_detector_) {
+    if (dog.kept.size() < std::size_t(config_.max_keypoints) ||
+        !dog_.init(dog_config(config_), dog.width_px, dog.height_px, dog.scale_space, dog.candidates))
+      return false;
+    dog_kept_ = dog.kept;
+  }
   // Room for what detectors find before the strongest are kept.
   keypoints_.reserve(std::size_t(cap::kMaxKeypointsPerFrame) * 8);
   if (mat_allocator != nullptr) descriptors_.allocator = mat_allocator;
@@ -99,6 +115,21 @@ bool FeatureFrontend::describe(const GreyImageView& roi, FeatureFrame* out, Fore
 
 bool FeatureFrontend::describe_grid(const GreyImageView& roi, std::size_t capacity, FeatureFrame* out,
                                     ForeignCallObserver* observer) {
+  if (!build_box_pyramid(roi, pyramid_storage_, &pyramid_)) return false;
+  if (own_detector_) {
+    // The strongest `capacity` by response, as cv::SIFT's nfeatures keeps them.
+    int found = 0;
+    const int n = dog_.detect(roi, Span<DogKeypoint>(dog_kept_.data(), capacity), &found);
+    if (std::size_t(found) > capacity) out->truncated = true;
+    for (int i = 0; i < n; ++i) {
+      const DogKeypoint& k = dog_kept_[std::size_t(i)];
+      out->keypoint_storage[std::size_t(i)] = Keypoint{k.x_px, k.y_px, k.size_px, k.response};
+      grid_descriptor(pyramid_, GridKeypoint{k.x_px, k.y_px, k.size_px, k.angle_deg},
+                      out->descriptor_storage.data() + std::size_t(i) * std::size_t(descriptor_bytes_));
+    }
+    out->count = n;
+    return true;
+  }
   {
     ForeignCallScope scope(observer);
     const cv::Mat image = as_mat_header(roi);
@@ -109,7 +140,6 @@ bool FeatureFrontend::describe_grid(const GreyImageView& roi, std::size_t capaci
       cv::KeyPointsFilter::retainBest(keypoints_, static_cast<int>(capacity));
     }
   }
-  if (!build_box_pyramid(roi, pyramid_storage_, &pyramid_)) return false;
   const int n = static_cast<int>(std::min(keypoints_.size(), capacity));
   for (int i = 0; i < n; ++i) {
     const cv::KeyPoint& k = keypoints_[std::size_t(i)];

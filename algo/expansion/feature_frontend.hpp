@@ -12,10 +12,17 @@
 
 #include "algo/expansion/features.hpp"
 #include "core/foreign_call_observer.hpp"
+#include "algo/expansion/dog_detector.hpp"
 #include "algo/expansion/grid_descriptor.hpp"
 #include "core/image_view.hpp"
 
 namespace loom {
+
+// Who finds SIFT's keypoints when they get the grid descriptor.
+enum class SiftDetector : std::uint8_t {
+  kOpenCv,     // cv::SIFT::detect
+  kSplitBlur,  // dog_detector.hpp: cv::SIFT's detector on its own sampling, octave -1's blurs split
+};
 
 // How SIFT keypoints are described.
 enum class SiftDescriptor : std::uint8_t {
@@ -40,11 +47,29 @@ struct FeatureConfig {
   // descriptor (the frame is then detected by OpenCV but not described by
   // it); the score is the same with kOpenCv, the time per frame is not.
   SiftDescriptor sift_descriptor = SiftDescriptor::kGridHistogram;
+  // Who finds SIFT's keypoints when they get the grid descriptor (kOpenCv
+  // descriptors, the paper, always come with OpenCV's detector).
+  // kSplitBlur: dog_detector.hpp, cv::SIFT's detector on cv::SIFT's
+  // sampling (octave -1 on the doubled grid) with octave -1's later blurs
+  // done at the input's sampling: the same keypoints as cv::SIFT's to
+  // about 99 % (test_dog_detector.cpp) at a fraction of the blurs' cost
+  // (docs/size-expansion-detector.md, "The detector's scale space").
+  SiftDetector sift_detector = SiftDetector::kSplitBlur;
   double sift_edge_threshold = 10.0;
   int sift_octave_layers = 3;          // Lowe's (and OpenCV's) 3 scales per octave
   int orb_fast_threshold = 12;
   int brisk_threshold = 25;
   double akaze_threshold = 0.0008;
+};
+
+// The split-blur detector's storage, carved by the caller: its scale
+// space (DogDetector::storage_floats), the keypoints that pass its tests
+// (DogDetector::candidate_storage) and the strongest kept (max_keypoints).
+struct DogBuffers {
+  int width_px = 0, height_px = 0;  // the largest image described
+  Span<float> scale_space;
+  Span<DogKeypoint> candidates;
+  Span<DogKeypoint> kept;
 };
 
 class FeatureFrontend {
@@ -53,8 +78,15 @@ class FeatureFrontend {
   // `mat_allocator` (nullable) backs the descriptor matrix with a pool.
   // `pyramid_storage` (box_pyramid_floats of the largest ROI) is needed by
   // the grid descriptor only.
+  // `dog` (carved for the largest image described) is needed by kSplitBlur only.
   bool init(const FeatureConfig& config, cv::MatAllocator* mat_allocator,
-            Span<float> pyramid_storage = Span<float>());
+            Span<float> pyramid_storage = Span<float>(), const DogBuffers& dog = DogBuffers{});
+
+  static bool uses_own_detector(const FeatureConfig& config) {
+    return config.kind == FeatureKind::kSift && config.sift_descriptor == SiftDescriptor::kGridHistogram &&
+           config.sift_detector == SiftDetector::kSplitBlur;
+  }
+  static DogConfig dog_config(const FeatureConfig& config);
 
   // Describes `roi` into `out` (its storage must hold max_keypoints).
   // Returns false when the image or storage is unusable.
@@ -71,6 +103,9 @@ class FeatureFrontend {
   std::vector<cv::KeyPoint> keypoints_;  // reserved at init; OpenCV fills it
   cv::Mat descriptors_;
   Span<float> pyramid_storage_;
+  DogDetector dog_;
+  Span<DogKeypoint> dog_kept_;
+  bool own_detector_ = false;
   BoxPyramid pyramid_{};
   bool grid_ = false;  // SIFT keypoints, grid descriptor
   int descriptor_bytes_ = 0;

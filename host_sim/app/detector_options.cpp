@@ -23,6 +23,14 @@ bool detector_config_from_args(const CliArgs& args, ExpansionDetectorConfig* con
     *error = "--feature takes sift, orb, brisk or akaze";
     return false;
   }
+  if (args.has("--sift-detector")) {
+    const std::string v = args.get("--sift-detector", "");
+    if (v != "split" && v != "opencv") {
+      *error = "--sift-detector takes split or opencv";
+      return false;
+    }
+    config->features.sift_detector = v == "split" ? SiftDetector::kSplitBlur : SiftDetector::kOpenCv;
+  }
   // Each value within its option's range (check_values above); absent, the default stays.
   config->interval_s = args.get_double("--interval-s", config->interval_s);
   config->ttc_threshold_s = args.get_double("--ttc-threshold-s", config->ttc_threshold_s);

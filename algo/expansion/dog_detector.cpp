@@ -1,0 +1,509 @@
+// See dog_detector.hpp (seed 000, section 3.1; Lowe's detector as OpenCV
+// 4.6's cv::SIFT runs it, octave -1's blurs split between the input's
+// sampling and the doubled grid).
+#include "algo/expansion/dog_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "algo/expansion/fast_atan2.hpp"
+#include "core/math_constants.hpp"
+
+namespace loom {
+
+namespace {
+
+constexpr int kBorder = 5;            // SIFT_IMG_BORDER: no extrema nearer the edge
+constexpr int kMaxInterpSteps = 5;    // SIFT_MAX_INTERP_STEPS
+constexpr int kOriBins = 36;          // SIFT_ORI_HIST_BINS
+constexpr float kOriSigmaFactor = 1.5f;                // SIFT_ORI_SIG_FCTR
+constexpr float kOriRadius = 3.0f * kOriSigmaFactor;   // SIFT_ORI_RADIUS
+constexpr float kOriPeakRatio = 0.8f;                  // SIFT_ORI_PEAK_RATIO
+constexpr int kMaxKernelRadius = 31;  // 4 sigma of the largest layer step (3.1 px of an octave at 3 layers), with room
+constexpr int kMaxDoubledRadius = 8;  // 4 b of the largest b used (t_1 = 1.75 px of the doubled grid)
+// Input samples one doubled-grid output reads after the doubling and b:
+// 2 r + 1 doubled taps span r + 1 input pixels, plus the interpolation's neighbour.
+constexpr int kDoubledTaps = kMaxDoubledRadius + 3;
+constexpr int kTapRecord = 2 + kDoubledTaps;  // the first input index, the count, then the weights
+constexpr int kMaxLayers = 5;         // layers + 3 <= 8 planes
+constexpr int kMaxOriRadius = 64;     // 4.5 sigma of the largest keypoint an octave holds, with room
+
+// The image grey levels 0..255 as floats, as cv::SIFT's float path
+// (SIFT_FIXPT_SCALE = 1); derivatives are scaled to an image in [0, 1].
+constexpr float kImgScale = 1.0f / 255.0f;
+
+int reflect101(int i, int n) {
+  if (n == 1) return 0;
+  while (i < 0 || i >= n) i = i < 0 ? -i : 2 * n - 2 - i;
+  return i;
+}
+
+// OpenCV's kernel size for a float image: 4 sigma each side, odd.
+int kernel_radius(double sigma) {
+  const int size = static_cast<int>(std::lrint(sigma * 8.0 + 1.0)) | 1;
+  return (size - 1) / 2;
+}
+
+// Normalised Gaussian taps 0..radius (one side), as getGaussianKernel.
+void gaussian_taps(double sigma, int radius, float* taps) {
+  double w[64];
+  double sum = 0;
+  for (int k = 0; k <= radius; ++k) {
+    w[k] = std::exp(-double(k * k) / (2.0 * sigma * sigma));
+    sum += k == 0 ? w[k] : 2.0 * w[k];
+  }
+  for (int k = 0; k <= radius; ++k) taps[k] = static_cast<float>(w[k] / sum);
+}
+
+// The DoG's value and its first and second differences at (r, c) of a
+// layer, between the layers below and above, for an image in [0, 1].
+struct Derivatives {
+  float value, dx, dy, ds, dxx, dyy, dss, dxy, dxs, dys;
+};
+
+Derivatives derivatives(const float* prev, const float* img, const float* next, int w, int r, int c) {
+  auto at = [w, r, c](const float* p, int dy, int dx) {
+    return p[std::size_t(r + dy) * std::size_t(w) + std::size_t(c + dx)];
+  };
+  const float first = kImgScale * 0.5f, second = kImgScale, cross = kImgScale * 0.25f;
+  const float v2 = at(img, 0, 0) * 2.0f;
+  Derivatives d;
+  d.value = at(img, 0, 0) * kImgScale;
+  d.dx = (at(img, 0, 1) - at(img, 0, -1)) * first;
+  d.dy = (at(img, 1, 0) - at(img, -1, 0)) * first;
+  d.ds = (at(next, 0, 0) - at(prev, 0, 0)) * first;
+  d.dxx = (at(img, 0, 1) + at(img, 0, -1) - v2) * second;
+  d.dyy = (at(img, 1, 0) + at(img, -1, 0) - v2) * second;
+  d.dss = (at(next, 0, 0) + at(prev, 0, 0) - v2) * second;
+  d.dxy = (at(img, 1, 1) - at(img, 1, -1) - at(img, -1, 1) + at(img, -1, -1)) * cross;
+  d.dxs = (at(next, 0, 1) - at(next, 0, -1) - at(prev, 0, 1) + at(prev, 0, -1)) * cross;
+  d.dys = (at(next, 1, 0) - at(next, -1, 0) - at(prev, 1, 0) + at(prev, -1, 0)) * cross;
+  return d;
+}
+
+// Total order for the strongest-first choice (response, then position,
+// size and angle), so that it does not depend on the scan order of ties.
+bool stronger(const DogKeypoint& a, const DogKeypoint& b) {
+  if (a.response != b.response) return a.response > b.response;
+  if (a.y_px != b.y_px) return a.y_px < b.y_px;
+  if (a.x_px != b.x_px) return a.x_px < b.x_px;
+  if (a.size_px != b.size_px) return a.size_px < b.size_px;
+  return a.angle_deg < b.angle_deg;
+}
+
+}  // namespace
+
+std::size_t DogDetector::storage_floats(int width_px, int height_px, const DogConfig& config) {
+  const int layers = std::clamp(config.layers_per_octave, 1, kMaxLayers);
+  const std::size_t w = std::size_t(std::max(width_px, 1)), h = std::size_t(std::max(height_px, 1));
+  const std::size_t doubled = 4 * w * h;
+  // Octave -1's planes on the doubled grid (layers + 3 Gaussians, layers +
+  // 2 DoGs, the intermediate), two at the input's sampling, one padded row,
+  // the doubling's tap records per output column and row.
+  return doubled * std::size_t(2 * layers + 6) + 2 * w * h + 2 * std::max(w, h) + 2 * kMaxKernelRadius + 2 +
+         2 * (w + h) * std::size_t(kTapRecord);
+}
+
+std::size_t DogDetector::candidate_storage(int max_keypoints) {
+  return std::size_t(std::clamp(max_keypoints * 8, 64, kMaxCandidates));
+}
+
+bool DogDetector::init(const DogConfig& config, int max_width_px, int max_height_px, Span<float> storage,
+                       Span<DogKeypoint> candidates) {
+  ready_ = false;
+  config_ = config;
+  layers_ = std::clamp(config.layers_per_octave, 1, kMaxLayers);
+  max_w_ = max_width_px;
+  max_h_ = max_height_px;
+  const double t0 = std::sqrt(config_.base_sigma * config_.base_sigma -
+                              4.0 * config_.input_sigma * config_.input_sigma);
+  if (max_w_ <= 0 || max_h_ <= 0 || candidates.empty() || !(config_.doubled_sigma_px >= 0.0) ||
+      !(config_.doubled_sigma_px <= t0 + 1e-3) || storage.size() < storage_floats(max_w_, max_h_, config_))
+    return false;
+  // The layers blurred whole on the doubled grid must fit its kernel.
+  const double k = std::pow(2.0, 1.0 / layers_);
+  for (int i = 0; i < std::min(config_.exact_layers, layers_ + 3); ++i) {
+    const double s = config_.base_sigma * std::pow(k, i);
+    if (kernel_radius(std::sqrt(s * s - 4.0 * config_.input_sigma * config_.input_sigma)) > kMaxDoubledRadius)
+      return false;
+  }
+  const std::size_t w = std::size_t(max_w_), h = std::size_t(max_h_), doubled = 4 * w * h;
+  float* p = storage.data();
+  for (int i = 0; i < layers_ + 3; ++i, p += doubled) gauss_[i] = p;
+  for (int i = 0; i < layers_ + 2; ++i, p += doubled) dog_[i] = p;
+  tmp_ = p;
+  p += doubled;
+  native_[0] = p;
+  p += w * h;
+  native_[1] = p;
+  p += w * h;
+  row_ = p;
+  p += 2 * std::max(w, h) + 2 * kMaxKernelRadius + 2;
+  col_taps_ = p;
+  p += 2 * w * std::size_t(kTapRecord);
+  row_taps_ = p;
+  candidates_ = candidates;
+  ready_ = true;
+  return true;
+}
+
+// Separable Gaussian of `sigma` cut at 4 sigma, reflect-101 borders: as
+// cv::GaussianBlur on a float image. `src` and `dst` may be the same.
+void DogDetector::blur(const float* src, float* dst, int w, int h, double sigma) {
+  float kernel[kMaxKernelRadius + 1];
+  const int radius = std::min(kernel_radius(sigma), kMaxKernelRadius);
+  gaussian_taps(sigma, radius, kernel);
+  // Horizontal: each row padded by reflection into row_, then weighted.
+  for (int y = 0; y < h; ++y) {
+    const float* s = src + std::size_t(y) * std::size_t(w);
+    std::copy(s, s + w, row_ + radius);
+    for (int k = 1; k <= radius; ++k) {
+      row_[radius - k] = s[reflect101(-k, w)];
+      row_[radius + w - 1 + k] = s[reflect101(w - 1 + k, w)];
+    }
+    float* __restrict t = tmp_ + std::size_t(y) * std::size_t(w);
+    const float* __restrict centre = row_ + radius;
+    const float c0 = kernel[0];
+    for (int x = 0; x < w; ++x) t[x] = c0 * centre[x];
+    for (int k = 1; k <= radius; ++k) {
+      const float c = kernel[k];
+      const float* __restrict left = centre - k;
+      const float* __restrict right = centre + k;
+      for (int x = 0; x < w; ++x) t[x] += c * (left[x] + right[x]);
+    }
+  }
+  // Vertical: rows weighted and summed, the inner loop along the row.
+  for (int y = 0; y < h; ++y) {
+    float* __restrict d = dst + std::size_t(y) * std::size_t(w);
+    const float* __restrict mid = tmp_ + std::size_t(y) * std::size_t(w);
+    const float c0 = kernel[0];
+    for (int x = 0; x < w; ++x) d[x] = c0 * mid[x];
+    for (int k = 1; k <= radius; ++k) {
+      const float c = kernel[k];
+      const float* __restrict up = tmp_ + std::size_t(reflect101(y - k, h)) * std::size_t(w);
+      const float* __restrict down = tmp_ + std::size_t(reflect101(y + k, h)) * std::size_t(w);
+      for (int x = 0; x < w; ++x) d[x] += c * (up[x] + down[x]);
+    }
+  }
+}
+
+// For each of the 2 n outputs along one axis of the doubled grid, the
+// input samples it is made of: cv::resize's INTER_LINEAR doubling (output
+// m reads input m / 2 - 1/4, replicated at the ends), then b's Gaussian on
+// the doubled grid with reflect-101 borders (cv::GaussianBlur's), composed
+// into one short filter on the input: the doubling's zeros are never
+// multiplied. Record: the first input index, then kDoubledTaps weights.
+void DogDetector::build_taps(int n, double sigma, float* taps) const {
+  float kernel[kMaxDoubledRadius + 1] = {1.0f};
+  const int radius = sigma > 0 ? std::min(kernel_radius(sigma), kMaxDoubledRadius) : 0;
+  if (radius > 0) gaussian_taps(sigma, radius, kernel);
+  for (int m = 0; m < 2 * n; ++m) {
+    float acc[kDoubledTaps + kMaxDoubledRadius + 4] = {};
+    int lo = n, hi = -1;
+    int idx[2 * (2 * kMaxDoubledRadius + 1)];
+    float wt[2 * (2 * kMaxDoubledRadius + 1)];
+    int count = 0;
+    for (int k = -radius; k <= radius; ++k) {
+      const int mm = reflect101(m + k, 2 * n);
+      const float g = kernel[std::abs(k)];
+      const float pos = 0.5f * float(mm) - 0.25f;
+      int j = static_cast<int>(std::floor(pos));
+      float f = pos - float(j);
+      if (j < 0) {
+        j = 0;
+        f = 0;
+      }
+      if (j >= n - 1) {
+        j = n - 1;
+        f = 0;
+      }
+      idx[count] = j;
+      wt[count++] = g * (1.0f - f);
+      if (f > 0) {
+        idx[count] = j + 1;
+        wt[count++] = g * f;
+      }
+    }
+    for (int i = 0; i < count; ++i) {
+      lo = std::min(lo, idx[i]);
+      hi = std::max(hi, idx[i]);
+    }
+    // The window starts early enough to stay inside the input.
+    lo = std::max(0, std::min(lo, n - kDoubledTaps));
+    for (int i = 0; i < count; ++i) acc[idx[i] - lo] += wt[i];
+    float* rec = taps + std::size_t(m) * kTapRecord;
+    rec[0] = float(lo);
+    rec[1] = float(std::min(hi - lo + 1, kDoubledTaps));
+    for (int t = 0; t < kDoubledTaps; ++t) rec[2 + t] = acc[t];
+  }
+}
+
+// dst (2w x 2h) = G(b) * U(src): the doubling and b's blur (build_taps)
+// as one separable filter of the input.
+void DogDetector::upsample_blur(const float* src, float* dst, int w, int h) {
+  const int W = 2 * w;
+  // Horizontal: h rows of the input to h rows of 2 w.
+  for (int y = 0; y < h; ++y) {
+    const float* s = src + std::size_t(y) * std::size_t(w);
+    float* __restrict t = tmp_ + std::size_t(y) * std::size_t(W);
+    for (int m = 0; m < W; ++m) {
+      const float* rec = col_taps_ + std::size_t(m) * kTapRecord;
+      const float* in = s + static_cast<int>(rec[0]);
+      const int count = static_cast<int>(rec[1]);
+      float sum = 0;
+      for (int k = 0; k < count; ++k) sum += rec[2 + k] * in[k];
+      t[m] = sum;
+    }
+  }
+  // Vertical: each output row a weighted sum of the rows read.
+  for (int m = 0; m < 2 * h; ++m) {
+    const float* rec = row_taps_ + std::size_t(m) * kTapRecord;
+    const int lo = static_cast<int>(rec[0]), count = static_cast<int>(rec[1]);
+    float* __restrict d = dst + std::size_t(m) * std::size_t(W);
+    std::fill(d, d + W, 0.0f);
+    for (int k = 0; k < count; ++k) {
+      const float c = rec[2 + k];
+      if (c == 0.0f) continue;
+      const float* __restrict s = tmp_ + std::size_t(lo + k) * std::size_t(W);
+      for (int x = 0; x < W; ++x) d[x] += c * s[x];
+    }
+  }
+}
+
+void DogDetector::add_keypoints(int octave, int layer, int c, int r, int w, int h) {
+  const int layers = layers_;
+  float xi = 0, xr = 0, xc = 0;
+  int i = 0;
+  auto at = [w](const float* img, int y, int x) { return img[std::size_t(y) * std::size_t(w) + std::size_t(x)]; };
+  // Quadratic refinement in x, y and scale (Lowe's Eq. 3; OpenCV's adjustLocalExtrema).
+  for (; i < kMaxInterpSteps; ++i) {
+    const Derivatives g = derivatives(dog_[layer - 1], dog_[layer], dog_[layer + 1], w, r, c);
+    // Solve H X = dD by Cramer's rule (H symmetric); a singular H has no extremum to refine to.
+    const double a = g.dxx, b = g.dxy, cc = g.dxs, d = g.dyy, e = g.dys, f = g.dss;
+    const double det = a * (d * f - e * e) - b * (b * f - e * cc) + cc * (b * e - d * cc);
+    if (!(std::fabs(det) > 1e-30)) return;
+    const double X0 = (g.dx * (d * f - e * e) - b * (g.dy * f - e * g.ds) + cc * (g.dy * e - d * g.ds)) / det;
+    const double X1 = (a * (g.dy * f - e * g.ds) - g.dx * (b * f - e * cc) + cc * (b * g.ds - g.dy * cc)) / det;
+    const double X2 = (a * (d * g.ds - g.dy * e) - b * (b * g.ds - g.dy * cc) + g.dx * (b * e - d * cc)) / det;
+    xc = static_cast<float>(-X0);
+    xr = static_cast<float>(-X1);
+    xi = static_cast<float>(-X2);
+    if (std::fabs(xi) < 0.5f && std::fabs(xr) < 0.5f && std::fabs(xc) < 0.5f) break;
+    if (std::fabs(xi) > 1e6f || std::fabs(xr) > 1e6f || std::fabs(xc) > 1e6f) return;
+    c += static_cast<int>(std::lrint(xc));
+    r += static_cast<int>(std::lrint(xr));
+    layer += static_cast<int>(std::lrint(xi));
+    if (layer < 1 || layer > layers || c < kBorder || c >= w - kBorder || r < kBorder || r >= h - kBorder) return;
+  }
+  if (i >= kMaxInterpSteps) return;
+  // Contrast of the interpolated extremum, and the edge test on the 2 x 2 Hessian.
+  const Derivatives dv = derivatives(dog_[layer - 1], dog_[layer], dog_[layer + 1], w, r, c);
+  const float contrast = dv.value + 0.5f * (dv.dx * xc + dv.dy * xr + dv.ds * xi);
+  if (std::fabs(contrast) * float(layers) < float(config_.contrast_threshold)) return;
+  const float tr = dv.dxx + dv.dyy, det2 = dv.dxx * dv.dyy - dv.dxy * dv.dxy;
+  const float edge = float(config_.edge_threshold);
+  if (det2 <= 0 || tr * tr * edge >= (edge + 1) * (edge + 1) * det2) return;
+
+  // The keypoint's sigma in octave pixels; its orientations (Lowe's
+  // section 5) from the Gaussian layer of its scale.
+  const float scale_octave = static_cast<float>(config_.base_sigma * std::pow(2.0, double(layer + xi) / layers));
+  const int radius = static_cast<int>(std::lrint(kOriRadius * scale_octave));
+  const float weight_scale = -1.0f / (2.0f * (kOriSigmaFactor * scale_octave) * (kOriSigmaFactor * scale_octave));
+  // The Gaussian weight is separable: one exp per row and per column.
+  float weight[2 * kMaxOriRadius + 1];
+  const int rad = std::min(radius, kMaxOriRadius);
+  for (int q = -rad; q <= rad; ++q) weight[q + rad] = std::exp(float(q * q) * weight_scale);
+  float raw[kOriBins + 4] = {};
+  float* hist = raw + 2;
+  const float* g = gauss_[layer];
+  constexpr float kBinsPerRad = kOriBins / (2.0f * kPi_f);
+  for (int dy_i = -rad; dy_i <= rad; ++dy_i) {
+    const int y = r + dy_i;
+    if (y <= 0 || y >= h - 1) continue;
+    const float wy = weight[dy_i + rad];
+    for (int dx_i = -rad; dx_i <= rad; ++dx_i) {
+      const int x = c + dx_i;
+      if (x <= 0 || x >= w - 1) continue;
+      // cv::SIFT's convention: y up (dy = above - below), angles in [0, 360).
+      const float gx = at(g, y, x + 1) - at(g, y, x - 1);
+      const float gy = at(g, y - 1, x) - at(g, y + 1, x);
+      // fast_atan2 (0.3 deg at most) against bins of 10 deg, as OpenCV's fastAtan2.
+      float ori = fast_atan2(gy, gx) * kBinsPerRad;
+      ori = ori < 0 ? ori + float(kOriBins) : ori;
+      int bin = static_cast<int>(std::lrint(ori));
+      bin = bin >= kOriBins ? bin - kOriBins : bin;
+      hist[bin] += wy * weight[dx_i + rad] * std::sqrt(gx * gx + gy * gy);
+    }
+  }
+  hist[-1] = hist[kOriBins - 1];
+  hist[-2] = hist[kOriBins - 2];
+  hist[kOriBins] = hist[0];
+  hist[kOriBins + 1] = hist[1];
+  float smooth[kOriBins];
+  float peak = 0;
+  for (int j = 0; j < kOriBins; ++j) {
+    smooth[j] = (hist[j - 2] + hist[j + 2]) * (1.0f / 16) + (hist[j - 1] + hist[j + 1]) * (4.0f / 16) +
+                hist[j] * (6.0f / 16);
+    peak = std::max(peak, smooth[j]);
+  }
+  const float threshold = peak * kOriPeakRatio;
+  const float step = std::ldexp(1.0f, octave);  // input pixels per octave pixel
+  for (int j = 0; j < kOriBins; ++j) {
+    const int l = j > 0 ? j - 1 : kOriBins - 1, rr = j < kOriBins - 1 ? j + 1 : 0;
+    if (!(smooth[j] > smooth[l] && smooth[j] > smooth[rr] && smooth[j] >= threshold)) continue;
+    float bin = float(j) + 0.5f * (smooth[l] - smooth[rr]) / (smooth[l] - 2 * smooth[j] + smooth[rr]);
+    bin = bin < 0 ? kOriBins + bin : bin >= kOriBins ? bin - kOriBins : bin;
+    ++found_;  // one keypoint an orientation, as cv::SIFT's
+    if (std::size_t(candidate_count_) >= candidates_.size()) continue;  // counted in found_, not kept
+    DogKeypoint& k = candidates_[std::size_t(candidate_count_++)];
+    k.x_px = (float(c) + xc) * step;
+    k.y_px = (float(r) + xr) * step;
+    k.size_px = 2.0f * scale_octave * step;
+    float angle = 360.0f - bin * (360.0f / kOriBins);
+    if (std::fabs(angle - 360.0f) < 1.1920929e-7f) angle = 0.0f;
+    k.angle_deg = angle;
+    k.response = std::fabs(contrast);
+    k.octave = octave;
+  }
+}
+
+void DogDetector::find_extrema(int octave, int w, int h) {
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  for (int i = 0; i < layers_ + 2; ++i) {
+    const float* __restrict a = gauss_[i + 1];
+    const float* __restrict b = gauss_[i];
+    float* __restrict d = dog_[i];
+    for (std::size_t p = 0; p < n; ++p) d[p] = a[p] - b[p];
+  }
+  // Extrema over the 26 neighbours (ties count, as OpenCV's), above
+  // cv::SIFT's pre-test: floor(0.5 x contrast / layers x 255) grey levels,
+  // an integer (0 at the default contrast).
+  const float pre = std::floor(static_cast<float>(0.5 * config_.contrast_threshold / layers_ * 255.0));
+  for (int layer = 1; layer <= layers_; ++layer) {
+    const float* cur = dog_[layer];
+    const float* prv = dog_[layer - 1];
+    const float* nxt = dog_[layer + 1];
+    for (int y = kBorder; y < h - kBorder; ++y) {
+      const std::size_t row = std::size_t(y) * std::size_t(w);
+      for (int x = kBorder; x < w - kBorder; ++x) {
+        const std::size_t p = row + std::size_t(x);
+        const float v = cur[p];
+        if (!(std::fabs(v) > pre)) continue;
+        bool extremum = true;
+        if (v > 0) {
+          for (int dy = -1; dy <= 1 && extremum; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const std::size_t q = std::size_t(std::ptrdiff_t(p) + dy * w + dx);
+              if (v < cur[q] || v < prv[q] || v < nxt[q]) {
+                extremum = false;
+                break;
+              }
+            }
+        } else {
+          for (int dy = -1; dy <= 1 && extremum; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const std::size_t q = std::size_t(std::ptrdiff_t(p) + dy * w + dx);
+              if (v > cur[q] || v > prv[q] || v > nxt[q]) {
+                extremum = false;
+                break;
+              }
+            }
+        }
+        if (extremum) add_keypoints(octave, layer, x, y, w, h);
+      }
+    }
+  }
+}
+
+int DogDetector::detect(const GreyImageView& image, Span<DogKeypoint> out, int* found) {
+  candidate_count_ = 0;
+  found_ = 0;
+  if (found != nullptr) *found = 0;
+  const int w = image.width_px, h = image.height_px;
+  if (!ready_ || !image.valid() || w > max_w_ || h > max_h_ || w < kDoubledTaps || h < kDoubledTaps) return 0;
+  float* in = native_[0];
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* s = image.row(y);
+    float* d = in + std::size_t(y) * std::size_t(w);
+    for (int x = 0; x < w; ++x) d[x] = float(s[x]);
+  }
+  // Octave -1: layer i's total sigma t_i (px of the doubled grid, over
+  // the doubled input), split as (2 a_i)^2 + b_i^2 = t_i^2 (header
+  // comment): b_i = t_i (all of it on the doubled grid) for the first
+  // exact_layers, b_i = doubled_sigma_px after them.
+  const double k = std::pow(2.0, 1.0 / layers_);
+  const double input2 = 4.0 * config_.input_sigma * config_.input_sigma;
+  double previous_a = 0, built_b = -1;
+  int src = 0;  // native_[src] holds the input blurred by previous_a
+  for (int i = 0; i < layers_ + 3; ++i) {
+    const double s = config_.base_sigma * std::pow(k, i);
+    const double t = std::sqrt(std::max(s * s - input2, 0.0));
+    const double b = i < config_.exact_layers ? t : std::min(config_.doubled_sigma_px, t);
+    const double a = 0.5 * std::sqrt(std::max(t * t - b * b, 0.0));
+    if (a > previous_a + 1e-6) {
+      const double step = std::sqrt(a * a - previous_a * previous_a);
+      blur(native_[src], native_[1 - src], w, h, step);
+      src = 1 - src;
+      previous_a = a;
+    }
+    if (b != built_b) {
+      build_taps(w, b, col_taps_);
+      build_taps(h, b, row_taps_);
+      built_b = b;
+    }
+    upsample_blur(native_[src], gauss_[i], w, h);
+  }
+
+  // OpenCV's octave count for the doubled input: round(log2(min side) - 2) + 1.
+  int ow = 2 * w, oh = 2 * h;
+  const int octaves = static_cast<int>(std::lrint(std::log(double(std::min(ow, oh))) / std::log(2.0) - 2.0)) + 1;
+  for (int o = 0; o < octaves && ow > 2 * kBorder && oh > 2 * kBorder; ++o) {
+    const int octave = o - 1;
+    if (o > 0) {
+      // The base: every 2nd sample of the previous octave's layer of twice
+      // its base sigma (cv::resize INTER_NEAREST to half the size).
+      const int pw = ow, nw = ow / 2, nh = oh / 2;
+      const float* top = gauss_[layers_];
+      for (int y = 0; y < nh; ++y)
+        for (int x = 0; x < nw; ++x)
+          gauss_[0][std::size_t(y) * std::size_t(nw) + std::size_t(x)] =
+              top[std::size_t(2 * y) * std::size_t(pw) + std::size_t(2 * x)];
+      ow = nw;
+      oh = nh;
+      if (ow <= 2 * kBorder || oh <= 2 * kBorder) break;
+      for (int i = 1; i < layers_ + 3; ++i) {
+        const double prev = config_.base_sigma * std::pow(k, i - 1), total = prev * k;
+        blur(gauss_[i - 1], gauss_[i], ow, oh, std::sqrt(total * total - prev * prev));
+      }
+    }
+    find_extrema(octave, ow, oh);
+  }
+
+  // Exact duplicates (two extrema refined to the same point) removed, as
+  // cv::SIFT's removeDuplicatedSorted; then the strongest.
+  DogKeypoint* first = candidates_.data();
+  std::sort(first, first + candidate_count_, [](const DogKeypoint& a, const DogKeypoint& b) {
+    if (a.x_px != b.x_px) return a.x_px < b.x_px;
+    if (a.y_px != b.y_px) return a.y_px < b.y_px;
+    if (a.size_px != b.size_px) return a.size_px > b.size_px;
+    return a.angle_deg < b.angle_deg;
+  });
+  int unique = 0;
+  for (int i = 0; i < candidate_count_; ++i) {
+    const DogKeypoint& c = first[i];
+    if (unique > 0) {
+      const DogKeypoint& u = first[unique - 1];
+      if (u.x_px == c.x_px && u.y_px == c.y_px && u.size_px == c.size_px && u.angle_deg == c.angle_deg) continue;
+    }
+    first[unique++] = c;
+  }
+  found_ -= candidate_count_ - unique;
+  candidate_count_ = unique;
+  if (found != nullptr) *found = found_;
+  const int keep = std::min<int>(candidate_count_, static_cast<int>(out.size()));
+  std::partial_sort(first, first + keep, first + candidate_count_, stronger);
+  for (int i = 0; i < keep; ++i) out[std::size_t(i)] = first[i];
+  return keep;
+}
+
+}  // namespace loom
