@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "algo/expansion/fast_atan2.hpp"
 #include "core/math_constants.hpp"
@@ -55,6 +56,52 @@ void gaussian_taps(double sigma, int radius, float* taps) {
   for (int k = 0; k <= radius; ++k) taps[k] = static_cast<float>(w[k] / sum);
 }
 
+// d[i] = sum over k of c[k] x rows[k][i], i < n: the inner loop of every
+// separable pass here (a tap's row is a row of the image or the row
+// itself shifted by the tap). Four taps per sweep over d, so that d is
+// loaded and stored once per four taps; each sweep a vector loop.
+void weighted_rows(float* __restrict d, const float* const* rows, const float* c, int count, int n) {
+  for (int k = 0; k < count; k += 4) {
+    const int g = std::min(4, count - k);
+    const float* __restrict r0 = rows[k];
+    const float* __restrict r1 = rows[k + (g > 1 ? 1 : 0)];
+    const float* __restrict r2 = rows[k + (g > 2 ? 2 : 0)];
+    const float* __restrict r3 = rows[k + (g > 3 ? 3 : 0)];
+    const float c0 = c[k], c1 = g > 1 ? c[k + 1] : 0.0f, c2 = g > 2 ? c[k + 2] : 0.0f, c3 = g > 3 ? c[k + 3] : 0.0f;
+    if (k == 0) {
+      if (g == 1) for (int i = 0; i < n; ++i) d[i] = c0 * r0[i];
+      else if (g == 2) for (int i = 0; i < n; ++i) d[i] = c0 * r0[i] + c1 * r1[i];
+      else if (g == 3) for (int i = 0; i < n; ++i) d[i] = c0 * r0[i] + c1 * r1[i] + c2 * r2[i];
+      else for (int i = 0; i < n; ++i) d[i] = c0 * r0[i] + c1 * r1[i] + c2 * r2[i] + c3 * r3[i];
+    } else {
+      if (g == 1) for (int i = 0; i < n; ++i) d[i] += c0 * r0[i];
+      else if (g == 2) for (int i = 0; i < n; ++i) d[i] += c0 * r0[i] + c1 * r1[i];
+      else if (g == 3) for (int i = 0; i < n; ++i) d[i] += c0 * r0[i] + c1 * r1[i] + c2 * r2[i];
+      else for (int i = 0; i < n; ++i) d[i] += c0 * r0[i] + c1 * r1[i] + c2 * r2[i] + c3 * r3[i];
+    }
+  }
+}
+
+// mx, mn = the pointwise maximum and minimum of three rows.
+void pointwise_extremes(const float* __restrict a, const float* __restrict b, const float* __restrict c,
+                        float* __restrict mx, float* __restrict mn, int n) {
+  for (int x = 0; x < n; ++x) {
+    const float ab_max = a[x] > b[x] ? a[x] : b[x], ab_min = a[x] < b[x] ? a[x] : b[x];
+    mx[x] = ab_max > c[x] ? ab_max : c[x];
+    mn[x] = ab_min < c[x] ? ab_min : c[x];
+  }
+}
+
+// hx, hn at x = the extremes of mx, mn over x - 1, x, x + 1 (1 <= x < n - 1).
+void neighbour_extremes(const float* __restrict mx, const float* __restrict mn, float* __restrict hx,
+                        float* __restrict hn, int n) {
+  for (int x = 1; x + 1 < n; ++x) {
+    const float lmax = mx[x - 1] > mx[x] ? mx[x - 1] : mx[x], lmin = mn[x - 1] < mn[x] ? mn[x - 1] : mn[x];
+    hx[x] = lmax > mx[x + 1] ? lmax : mx[x + 1];
+    hn[x] = lmin < mn[x + 1] ? lmin : mn[x + 1];
+  }
+}
+
 // The DoG's value and its first and second differences at (r, c) of a
 // layer, between the layers below and above, for an image in [0, 1].
 struct Derivatives {
@@ -101,7 +148,7 @@ std::size_t DogDetector::storage_floats(int width_px, int height_px, const DogCo
   // 2 DoGs, the intermediate), two at the input's sampling, one padded row,
   // the doubling's tap records per output column and row.
   return doubled * std::size_t(2 * layers + 6) + 2 * w * h + 2 * std::max(w, h) + 2 * kMaxKernelRadius + 2 +
-         2 * (w + h) * std::size_t(kTapRecord);
+         std::size_t(kMaxTapSets) * 2 * (w + h) * std::size_t(kTapRecord);
 }
 
 std::size_t DogDetector::candidate_storage(int max_keypoints) {
@@ -120,7 +167,9 @@ bool DogDetector::init(const DogConfig& config, int max_width_px, int max_height
   if (max_w_ <= 0 || max_h_ <= 0 || candidates.empty() || !(config_.doubled_sigma_px >= 0.0) ||
       !(config_.doubled_sigma_px <= t0 + 1e-3) || storage.size() < storage_floats(max_w_, max_h_, config_))
     return false;
-  // The layers blurred whole on the doubled grid must fit its kernel.
+  // The layers blurred whole on the doubled grid must fit its kernel, and
+  // their b's and the rest's must fit the tap sets.
+  if (config_.exact_layers < 0 || config_.exact_layers > kMaxTapSets - 1) return false;
   const double k = std::pow(2.0, 1.0 / layers_);
   for (int i = 0; i < std::min(config_.exact_layers, layers_ + 3); ++i) {
     const double s = config_.base_sigma * std::pow(k, i);
@@ -139,9 +188,13 @@ bool DogDetector::init(const DogConfig& config, int max_width_px, int max_height
   p += w * h;
   row_ = p;
   p += 2 * std::max(w, h) + 2 * kMaxKernelRadius + 2;
-  col_taps_ = p;
-  p += 2 * w * std::size_t(kTapRecord);
-  row_taps_ = p;
+  for (TapSet& set : tap_sets_) {
+    set = TapSet{};
+    set.col = p;
+    p += 2 * w * std::size_t(kTapRecord);
+    set.row = p;
+    p += 2 * h * std::size_t(kTapRecord);
+  }
   candidates_ = candidates;
   ready_ = true;
   return true;
@@ -150,9 +203,15 @@ bool DogDetector::init(const DogConfig& config, int max_width_px, int max_height
 // Separable Gaussian of `sigma` cut at 4 sigma, reflect-101 borders: as
 // cv::GaussianBlur on a float image. `src` and `dst` may be the same.
 void DogDetector::blur(const float* src, float* dst, int w, int h, double sigma) {
-  float kernel[kMaxKernelRadius + 1];
+  float kernel[kMaxKernelRadius + 1] = {};
   const int radius = std::min(kernel_radius(sigma), kMaxKernelRadius);
   gaussian_taps(sigma, radius, kernel);
+  // The taps as rows: the centre, then each pair (-k, +k) as two rows of one weight.
+  float coeff[2 * kMaxKernelRadius + 1];
+  const float* rows[2 * kMaxKernelRadius + 1];
+  const int taps = 2 * radius + 1;
+  coeff[0] = kernel[0];
+  for (int k = 1; k <= radius; ++k) coeff[2 * k - 1] = coeff[2 * k] = kernel[k];
   // Horizontal: each row padded by reflection into row_, then weighted.
   for (int y = 0; y < h; ++y) {
     const float* s = src + std::size_t(y) * std::size_t(w);
@@ -161,29 +220,22 @@ void DogDetector::blur(const float* src, float* dst, int w, int h, double sigma)
       row_[radius - k] = s[reflect101(-k, w)];
       row_[radius + w - 1 + k] = s[reflect101(w - 1 + k, w)];
     }
-    float* __restrict t = tmp_ + std::size_t(y) * std::size_t(w);
-    const float* __restrict centre = row_ + radius;
-    const float c0 = kernel[0];
-    for (int x = 0; x < w; ++x) t[x] = c0 * centre[x];
+    const float* centre = row_ + radius;
+    rows[0] = centre;
     for (int k = 1; k <= radius; ++k) {
-      const float c = kernel[k];
-      const float* __restrict left = centre - k;
-      const float* __restrict right = centre + k;
-      for (int x = 0; x < w; ++x) t[x] += c * (left[x] + right[x]);
+      rows[2 * k - 1] = centre - k;
+      rows[2 * k] = centre + k;
     }
+    weighted_rows(tmp_ + std::size_t(y) * std::size_t(w), rows, coeff, taps, w);
   }
   // Vertical: rows weighted and summed, the inner loop along the row.
   for (int y = 0; y < h; ++y) {
-    float* __restrict d = dst + std::size_t(y) * std::size_t(w);
-    const float* __restrict mid = tmp_ + std::size_t(y) * std::size_t(w);
-    const float c0 = kernel[0];
-    for (int x = 0; x < w; ++x) d[x] = c0 * mid[x];
+    rows[0] = tmp_ + std::size_t(y) * std::size_t(w);
     for (int k = 1; k <= radius; ++k) {
-      const float c = kernel[k];
-      const float* __restrict up = tmp_ + std::size_t(reflect101(y - k, h)) * std::size_t(w);
-      const float* __restrict down = tmp_ + std::size_t(reflect101(y + k, h)) * std::size_t(w);
-      for (int x = 0; x < w; ++x) d[x] += c * (up[x] + down[x]);
+      rows[2 * k - 1] = tmp_ + std::size_t(reflect101(y - k, h)) * std::size_t(w);
+      rows[2 * k] = tmp_ + std::size_t(reflect101(y + k, h)) * std::size_t(w);
     }
+    weighted_rows(dst + std::size_t(y) * std::size_t(w), rows, coeff, taps, w);
   }
 }
 
@@ -193,7 +245,7 @@ void DogDetector::blur(const float* src, float* dst, int w, int h, double sigma)
 // the doubled grid with reflect-101 borders (cv::GaussianBlur's), composed
 // into one short filter on the input: the doubling's zeros are never
 // multiplied. Record: the first input index, then kDoubledTaps weights.
-void DogDetector::build_taps(int n, double sigma, float* taps) const {
+void DogDetector::build_taps(int n, double sigma, float* taps, Phases* phases) const {
   float kernel[kMaxDoubledRadius + 1] = {1.0f};
   const int radius = sigma > 0 ? std::min(kernel_radius(sigma), kMaxDoubledRadius) : 0;
   if (radius > 0) gaussian_taps(sigma, radius, kernel);
@@ -236,38 +288,96 @@ void DogDetector::build_taps(int n, double sigma, float* taps) const {
     rec[1] = float(std::min(hi - lo + 1, kDoubledTaps));
     for (int t = 0; t < kDoubledTaps; ++t) rec[2 + t] = acc[t];
   }
+  // The interior: outputs whose records are the middle's, shifted.
+  const int mid = n / 2;
+  auto same = [&](int i, int parity) {
+    const float* a = taps + std::size_t(2 * i + parity) * kTapRecord;
+    const float* b = taps + std::size_t(2 * mid + parity) * kTapRecord;
+    if (int(a[0]) - i != int(b[0]) - mid || a[1] != b[1]) return false;
+    for (int t = 0; t < kDoubledTaps; ++t)
+      if (a[2 + t] != b[2 + t]) return false;
+    return true;
+  };
+  int begin = mid, end = mid;
+  while (begin > 0 && same(begin - 1, 0) && same(begin - 1, 1)) --begin;
+  while (end < n && 2 * end + 1 < 2 * n && same(end, 0) && same(end, 1)) ++end;
+  phases->begin = begin;
+  phases->end = end;
+  for (int parity = 0; parity < 2; ++parity) {
+    const float* b = taps + std::size_t(2 * mid + parity) * kTapRecord;
+    phases->offset[parity] = int(b[0]) - mid;
+    phases->count[parity] = int(b[1]);
+    for (int t = 0; t < kDoubledTaps; ++t) phases->weight[parity][t] = b[2 + t];
+  }
 }
 
 // dst (2w x 2h) = G(b) * U(src): the doubling and b's blur (build_taps)
 // as one separable filter of the input.
-void DogDetector::upsample_blur(const float* src, float* dst, int w, int h) {
+void DogDetector::upsample_blur(const TapSet& set, const float* src, float* dst, int w, int h) {
   const int W = 2 * w;
-  // Horizontal: h rows of the input to h rows of 2 w.
+  const float* col_taps_ = set.col;
+  const float* row_taps_ = set.row;
+  // Horizontal: h rows of the input to h rows of 2 w; the interior by
+  // parity (each a vector loop along the row into row_, then interleaved),
+  // the few outputs near the ends from their records.
+  const Phases& ph = set.col_phases;
+  float* __restrict even = row_;
+  float* __restrict odd = row_ + w;
   for (int y = 0; y < h; ++y) {
     const float* s = src + std::size_t(y) * std::size_t(w);
     float* __restrict t = tmp_ + std::size_t(y) * std::size_t(W);
-    for (int m = 0; m < W; ++m) {
+    auto from_record = [&](int m) {
       const float* rec = col_taps_ + std::size_t(m) * kTapRecord;
       const float* in = s + static_cast<int>(rec[0]);
       const int count = static_cast<int>(rec[1]);
       float sum = 0;
       for (int k = 0; k < count; ++k) sum += rec[2 + k] * in[k];
       t[m] = sum;
+    };
+    for (int m = 0; m < 2 * ph.begin; ++m) from_record(m);
+    for (int m = 2 * ph.end; m < W; ++m) from_record(m);
+    const int n = ph.end - ph.begin;
+    for (int parity = 0; parity < 2; ++parity) {
+      const float* in = s + ph.begin + ph.offset[parity];
+      const float* rows[kDoubledTaps];
+      for (int k = 0; k < ph.count[parity]; ++k) rows[k] = in + k;
+      weighted_rows(parity == 0 ? even : odd, rows, ph.weight[parity], ph.count[parity], n);
+    }
+    float* __restrict interior = t + 2 * ph.begin;
+    for (int i = 0; i < n; ++i) {
+      interior[2 * i] = even[i];
+      interior[2 * i + 1] = odd[i];
     }
   }
   // Vertical: each output row a weighted sum of the rows read.
   for (int m = 0; m < 2 * h; ++m) {
     const float* rec = row_taps_ + std::size_t(m) * kTapRecord;
     const int lo = static_cast<int>(rec[0]), count = static_cast<int>(rec[1]);
-    float* __restrict d = dst + std::size_t(m) * std::size_t(W);
-    std::fill(d, d + W, 0.0f);
-    for (int k = 0; k < count; ++k) {
-      const float c = rec[2 + k];
-      if (c == 0.0f) continue;
-      const float* __restrict s = tmp_ + std::size_t(lo + k) * std::size_t(W);
-      for (int x = 0; x < W; ++x) d[x] += c * s[x];
-    }
+    const float* rows[kDoubledTaps];
+    for (int k = 0; k < count; ++k) rows[k] = tmp_ + std::size_t(lo + k) * std::size_t(W);
+    weighted_rows(dst + std::size_t(m) * std::size_t(W), rows, rec + 2, count, W);
   }
+}
+
+// The doubling's taps for b at this size: built once, kept while the
+// size is the same (a detector sees one ROI size).
+const DogDetector::TapSet* DogDetector::taps_for(double b, int w, int h) {
+  for (TapSet& set : tap_sets_)
+    if (set.b == b && set.w == w && set.h == h) return &set;
+  for (TapSet& set : tap_sets_)
+    if (set.w != w || set.h != h || set.b < 0) {
+      build_taps(w, b, set.col, &set.col_phases);
+      Phases unused;
+      build_taps(h, b, set.row, &unused);
+      set.b = b;
+      set.w = w;
+      set.h = h;
+      // The sets of another size are stale.
+      for (TapSet& other : tap_sets_)
+        if (other.w != w || other.h != h) other.b = -1;
+      return &set;
+    }
+  return nullptr;
 }
 
 void DogDetector::add_keypoints(int octave, int layer, int c, int r, int w, int h) {
@@ -377,39 +487,57 @@ void DogDetector::find_extrema(int octave, int w, int h) {
   }
   // Extrema over the 26 neighbours (ties count, as OpenCV's), above
   // cv::SIFT's pre-test: floor(0.5 x contrast / layers x 255) grey levels,
-  // an integer (0 at the default contrast).
+  // an integer (0 at the default contrast). The maximum of the 27 samples
+  // is the 3 x 3 maximum of the three layers' pointwise maximum, so the
+  // test is three vector passes per row (the pointwise and horizontal
+  // maximum and minimum, then the vertical ones against the centre),
+  // exactly cv::SIFT's comparisons in another order.
   const float pre = std::floor(static_cast<float>(0.5 * config_.contrast_threshold / layers_ * 255.0));
+  // Row buffers in tmp_ (free between blurs): 3 rows of horizontal maxima,
+  // 3 of minima, the pointwise maximum and minimum of one row, one row of flags.
+  float* hmax[3] = {tmp_, tmp_ + w, tmp_ + 2 * std::size_t(w)};
+  float* hmin[3] = {tmp_ + 3 * std::size_t(w), tmp_ + 4 * std::size_t(w), tmp_ + 5 * std::size_t(w)};
+  float* const pmax = tmp_ + 6 * std::size_t(w);
+  float* const pmin = tmp_ + 7 * std::size_t(w);
+  auto* flags = reinterpret_cast<std::uint8_t*>(tmp_ + 8 * std::size_t(w));
   for (int layer = 1; layer <= layers_; ++layer) {
     const float* cur = dog_[layer];
     const float* prv = dog_[layer - 1];
     const float* nxt = dog_[layer + 1];
-    for (int y = kBorder; y < h - kBorder; ++y) {
+    auto horizontal = [&](int y) {
       const std::size_t row = std::size_t(y) * std::size_t(w);
+      pointwise_extremes(prv + row, cur + row, nxt + row, pmax, pmin, w);
+      neighbour_extremes(pmax, pmin, hmax[y % 3], hmin[y % 3], w);
+    };
+    for (int y = kBorder - 1; y < kBorder + 1; ++y) horizontal(y);
+    for (int y = kBorder; y < h - kBorder; ++y) {
+      horizontal(y + 1);
+      const float* __restrict v = cur + std::size_t(y) * std::size_t(w);
+      const float* __restrict m0 = hmax[(y + 2) % 3];
+      const float* __restrict m1 = hmax[y % 3];
+      const float* __restrict m2 = hmax[(y + 1) % 3];
+      const float* __restrict n0 = hmin[(y + 2) % 3];
+      const float* __restrict n1 = hmin[y % 3];
+      const float* __restrict n2 = hmin[(y + 1) % 3];
       for (int x = kBorder; x < w - kBorder; ++x) {
-        const std::size_t p = row + std::size_t(x);
-        const float v = cur[p];
-        if (!(std::fabs(v) > pre)) continue;
-        bool extremum = true;
-        if (v > 0) {
-          for (int dy = -1; dy <= 1 && extremum; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const std::size_t q = std::size_t(std::ptrdiff_t(p) + dy * w + dx);
-              if (v < cur[q] || v < prv[q] || v < nxt[q]) {
-                extremum = false;
-                break;
-              }
-            }
-        } else {
-          for (int dy = -1; dy <= 1 && extremum; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const std::size_t q = std::size_t(std::ptrdiff_t(p) + dy * w + dx);
-              if (v > cur[q] || v > prv[q] || v > nxt[q]) {
-                extremum = false;
-                break;
-              }
-            }
+        const float vx = v[x];
+        const float m01 = m0[x] > m1[x] ? m0[x] : m1[x], n01 = n0[x] < n1[x] ? n0[x] : n1[x];
+        const float m = m01 > m2[x] ? m01 : m2[x], mn = n01 < n2[x] ? n01 : n2[x];
+        const bool is_max = vx > pre && vx >= m;
+        const bool is_min = vx < -pre && vx <= mn;
+        flags[x] = static_cast<std::uint8_t>(is_max | is_min);
+      }
+      // Most of a row is no extremum: 8 flags at a time.
+      for (int x = kBorder; x < w - kBorder; ++x) {
+        if (x + 8 <= w - kBorder) {
+          std::uint64_t eight;
+          std::memcpy(&eight, flags + x, sizeof(eight));
+          if (eight == 0) {
+            x += 7;
+            continue;
+          }
         }
-        if (extremum) add_keypoints(octave, layer, x, y, w, h);
+        if (flags[x] != 0) add_keypoints(octave, layer, x, y, w, h);
       }
     }
   }
@@ -433,12 +561,13 @@ int DogDetector::detect(const GreyImageView& image, Span<DogKeypoint> out, int* 
   // exact_layers, b_i = doubled_sigma_px after them.
   const double k = std::pow(2.0, 1.0 / layers_);
   const double input2 = 4.0 * config_.input_sigma * config_.input_sigma;
-  double previous_a = 0, built_b = -1;
+  const double t0 = std::sqrt(std::max(config_.base_sigma * config_.base_sigma - input2, 0.0));
+  double previous_a = 0;
   int src = 0;  // native_[src] holds the input blurred by previous_a
   for (int i = 0; i < layers_ + 3; ++i) {
     const double s = config_.base_sigma * std::pow(k, i);
     const double t = std::sqrt(std::max(s * s - input2, 0.0));
-    const double b = i < config_.exact_layers ? t : std::min(config_.doubled_sigma_px, t);
+    const double b = i < config_.exact_layers ? t : std::min(config_.doubled_sigma_px, t0);
     const double a = 0.5 * std::sqrt(std::max(t * t - b * b, 0.0));
     if (a > previous_a + 1e-6) {
       const double step = std::sqrt(a * a - previous_a * previous_a);
@@ -446,12 +575,9 @@ int DogDetector::detect(const GreyImageView& image, Span<DogKeypoint> out, int* 
       src = 1 - src;
       previous_a = a;
     }
-    if (b != built_b) {
-      build_taps(w, b, col_taps_);
-      build_taps(h, b, row_taps_);
-      built_b = b;
-    }
-    upsample_blur(native_[src], gauss_[i], w, h);
+    const TapSet* set = taps_for(b, w, h);
+    if (set == nullptr) return 0;
+    upsample_blur(*set, native_[src], gauss_[i], w, h);
   }
 
   // OpenCV's octave count for the doubled input: round(log2(min side) - 2) + 1.

@@ -92,9 +92,28 @@ class DogDetector {
   int detect(const GreyImageView& image, Span<DogKeypoint> out, int* found);
 
  private:
+  // The outputs of one axis away from its borders repeat one pattern per
+  // parity (output 2 i reads inputs i + offset ...): [begin, end) in i.
+  struct Phases {
+    int begin = 0, end = 0;
+    int offset[2] = {}, count[2] = {};
+    float weight[2][12] = {};
+  };
   void blur(const float* src, float* dst, int w, int h, double sigma);
-  void upsample_blur(const float* src, float* dst, int w, int h);
-  void build_taps(int n, double sigma, float* taps) const;
+  // The doubling and b's blur as tap records per output (build_taps) for
+  // one b and one size. Octave -1 uses at most kMaxTapSets values of b:
+  // one per exact layer and one for the rest.
+  static constexpr int kMaxTapSets = 3;
+  struct TapSet {
+    double b = -1;  // -1: not built
+    int w = 0, h = 0;
+    float* col = nullptr;  // per output column: first input index, count, weights
+    float* row = nullptr;  // the same per output row
+    Phases col_phases;
+  };
+  const TapSet* taps_for(double b, int w, int h);
+  void upsample_blur(const TapSet& set, const float* src, float* dst, int w, int h);
+  void build_taps(int n, double sigma, float* taps, Phases* phases) const;
   void find_extrema(int octave, int w, int h);
   void add_keypoints(int octave, int layer, int x, int y, int w, int h);
 
@@ -106,8 +125,7 @@ class DogDetector {
   float* native_[2] = {};  // octave -1's layers at the input's sampling, ping-pong
   float* tmp_ = nullptr;   // the separable passes' intermediate
   float* row_ = nullptr;   // one padded row
-  float* col_taps_ = nullptr;  // the doubling + b, per output column: first input index, then weights
-  float* row_taps_ = nullptr;  // the same per output row
+  TapSet tap_sets_[kMaxTapSets];
   Span<DogKeypoint> candidates_;
   int candidate_count_ = 0;
   int found_ = 0;
