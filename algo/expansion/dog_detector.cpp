@@ -58,27 +58,46 @@ void gaussian_taps(double sigma, int radius, float* taps) {
 
 // d[i] = sum over k of c[k] x rows[k][i], i < n: the inner loop of every
 // separable pass here (a tap's row is a row of the image or the row
-// itself shifted by the tap). Four taps per sweep over d, so that d is
-// loaded and stored once per four taps; each sweep a vector loop.
-void weighted_rows(float* __restrict d, const float* const* rows, const float* c, int count, int n) {
-  for (int k = 0; k < count; k += 4) {
-    const int g = std::min(4, count - k);
-    const float* __restrict r0 = rows[k];
-    const float* __restrict r1 = rows[k + (g > 1 ? 1 : 0)];
-    const float* __restrict r2 = rows[k + (g > 2 ? 2 : 0)];
-    const float* __restrict r3 = rows[k + (g > 3 ? 3 : 0)];
-    const float c0 = c[k], c1 = g > 1 ? c[k + 1] : 0.0f, c2 = g > 2 ? c[k + 2] : 0.0f, c3 = g > 3 ? c[k + 3] : 0.0f;
-    if (k == 0) {
-      if (g == 1) for (int i = 0; i < n; ++i) d[i] = c0 * r0[i];
-      else if (g == 2) for (int i = 0; i < n; ++i) d[i] = c0 * r0[i] + c1 * r1[i];
-      else if (g == 3) for (int i = 0; i < n; ++i) d[i] = c0 * r0[i] + c1 * r1[i] + c2 * r2[i];
-      else for (int i = 0; i < n; ++i) d[i] = c0 * r0[i] + c1 * r1[i] + c2 * r2[i] + c3 * r3[i];
-    } else {
-      if (g == 1) for (int i = 0; i < n; ++i) d[i] += c0 * r0[i];
-      else if (g == 2) for (int i = 0; i < n; ++i) d[i] += c0 * r0[i] + c1 * r1[i];
-      else if (g == 3) for (int i = 0; i < n; ++i) d[i] += c0 * r0[i] + c1 * r1[i] + c2 * r2[i];
-      else for (int i = 0; i < n; ++i) d[i] += c0 * r0[i] + c1 * r1[i] + c2 * r2[i] + c3 * r3[i];
+// itself shifted by the tap). Up to six taps per sweep over d (as evenly
+// as the count allows), so that d is loaded and stored once per sweep;
+// each sweep a vector loop.
+template <int G>
+void sweep(float* __restrict d, const float* const* rows, const float* c, int n, bool first) {
+  const float* __restrict r[G];
+  float w[G];
+  for (int g = 0; g < G; ++g) {
+    r[g] = rows[g];
+    w[g] = c[g];
+  }
+  if (first) {
+    for (int i = 0; i < n; ++i) {
+      float sum = w[0] * r[0][i];
+      for (int g = 1; g < G; ++g) sum += w[g] * r[g][i];
+      d[i] = sum;
     }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      float sum = w[0] * r[0][i];
+      for (int g = 1; g < G; ++g) sum += w[g] * r[g][i];
+      d[i] += sum;
+    }
+  }
+}
+
+void weighted_rows(float* __restrict d, const float* const* rows, const float* c, int count, int n) {
+  constexpr int kMaxSweep = 6;
+  const int sweeps = (count + kMaxSweep - 1) / kMaxSweep;
+  for (int k = 0, s = 0; k < count; ++s) {
+    const int g = (count - k + (sweeps - s) - 1) / (sweeps - s);  // the rest spread evenly over the sweeps left
+    switch (g) {
+      case 1: sweep<1>(d, rows + k, c + k, n, k == 0); break;
+      case 2: sweep<2>(d, rows + k, c + k, n, k == 0); break;
+      case 3: sweep<3>(d, rows + k, c + k, n, k == 0); break;
+      case 4: sweep<4>(d, rows + k, c + k, n, k == 0); break;
+      case 5: sweep<5>(d, rows + k, c + k, n, k == 0); break;
+      default: sweep<6>(d, rows + k, c + k, n, k == 0); break;
+    }
+    k += g;
   }
 }
 
@@ -99,6 +118,27 @@ void neighbour_extremes(const float* __restrict mx, const float* __restrict mn, 
     const float lmax = mx[x - 1] > mx[x] ? mx[x - 1] : mx[x], lmin = mn[x - 1] < mn[x] ? mn[x - 1] : mn[x];
     hx[x] = lmax > mx[x + 1] ? lmax : mx[x + 1];
     hn[x] = lmin < mn[x + 1] ? lmin : mn[x + 1];
+  }
+}
+
+// One row of an orientation histogram's samples (cv::SIFT's convention:
+// dx = right - left, dy = above - below, angles in [0, 360)): the
+// Gaussian-weighted magnitude and the bin of each. `row` points at the
+// first sample, `above` and `below` at the same column one row up and
+// down; wx per column, wy for the row.
+void gradient_bins(const float* __restrict row, const float* __restrict above, const float* __restrict below,
+                   const float* __restrict wx, float wy, int n, float* __restrict magnitude, int* __restrict bins) {
+  constexpr float kBinsPerRad = kOriBins / (2.0f * kPi_f);
+  for (int j = 0; j < n; ++j) {
+    const float gx = row[j + 1] - row[j - 1];
+    const float gy = above[j] - below[j];
+    // fast_atan2 (0.3 deg at most) against bins of 10 deg, as OpenCV's fastAtan2.
+    float ori = fast_atan2(gy, gx) * kBinsPerRad;
+    ori = ori < 0 ? ori + float(kOriBins) : ori;
+    int bin = static_cast<int>(ori + 0.5f);
+    bin = bin >= kOriBins ? bin - kOriBins : bin;
+    bins[j] = bin;
+    magnitude[j] = wy * wx[j] * std::sqrt(gx * gx + gy * gy);
   }
 }
 
@@ -384,7 +424,6 @@ void DogDetector::add_keypoints(int octave, int layer, int c, int r, int w, int 
   const int layers = layers_;
   float xi = 0, xr = 0, xc = 0;
   int i = 0;
-  auto at = [w](const float* img, int y, int x) { return img[std::size_t(y) * std::size_t(w) + std::size_t(x)]; };
   // Quadratic refinement in x, y and scale (Lowe's Eq. 3; OpenCV's adjustLocalExtrema).
   for (; i < kMaxInterpSteps; ++i) {
     const Derivatives g = derivatives(dog_[layer - 1], dog_[layer], dog_[layer + 1], w, r, c);
@@ -426,24 +465,18 @@ void DogDetector::add_keypoints(int octave, int layer, int c, int r, int w, int 
   float raw[kOriBins + 4] = {};
   float* hist = raw + 2;
   const float* g = gauss_[layer];
-  constexpr float kBinsPerRad = kOriBins / (2.0f * kPi_f);
+  // Per row: the gradients, their weighted magnitudes and bins in vector
+  // loops (gradient_bins), then the histogram's scattered adds.
+  const int x0 = std::max(c - rad, 1), x1 = std::min(c + rad, w - 2);
+  float magnitude[2 * kMaxOriRadius + 1];
+  int bins[2 * kMaxOriRadius + 1];
   for (int dy_i = -rad; dy_i <= rad; ++dy_i) {
     const int y = r + dy_i;
-    if (y <= 0 || y >= h - 1) continue;
-    const float wy = weight[dy_i + rad];
-    for (int dx_i = -rad; dx_i <= rad; ++dx_i) {
-      const int x = c + dx_i;
-      if (x <= 0 || x >= w - 1) continue;
-      // cv::SIFT's convention: y up (dy = above - below), angles in [0, 360).
-      const float gx = at(g, y, x + 1) - at(g, y, x - 1);
-      const float gy = at(g, y - 1, x) - at(g, y + 1, x);
-      // fast_atan2 (0.3 deg at most) against bins of 10 deg, as OpenCV's fastAtan2.
-      float ori = fast_atan2(gy, gx) * kBinsPerRad;
-      ori = ori < 0 ? ori + float(kOriBins) : ori;
-      int bin = static_cast<int>(std::lrint(ori));
-      bin = bin >= kOriBins ? bin - kOriBins : bin;
-      hist[bin] += wy * weight[dx_i + rad] * std::sqrt(gx * gx + gy * gy);
-    }
+    if (y <= 0 || y >= h - 1 || x1 < x0) continue;
+    const float* row = g + std::size_t(y) * std::size_t(w);
+    gradient_bins(row + x0, row + x0 - w, row + x0 + w, weight + (x0 - c + rad), weight[dy_i + rad], x1 - x0 + 1,
+                  magnitude, bins);
+    for (int j = 0; j <= x1 - x0; ++j) hist[bins[j]] += magnitude[j];
   }
   hist[-1] = hist[kOriBins - 1];
   hist[-2] = hist[kOriBins - 2];
