@@ -21,7 +21,7 @@ constexpr float kOriSigmaFactor = 1.5f;                // SIFT_ORI_SIG_FCTR
 constexpr float kOriRadius = 3.0f * kOriSigmaFactor;   // SIFT_ORI_RADIUS
 constexpr float kOriPeakRatio = 0.8f;                  // SIFT_ORI_PEAK_RATIO
 constexpr int kMaxKernelRadius = 31;  // 4 sigma of the largest layer step (3.1 px of an octave at 3 layers), with room
-constexpr int kMaxDoubledRadius = 8;  // 4 b of the largest b used (t_1 = 1.75 px of the doubled grid)
+constexpr int kMaxDoubledRadius = 20;  // 4 sigma of the largest layer blurred whole on the doubled grid (t_5 = 4.98 px)
 // Input samples one doubled-grid output reads after the doubling and b:
 // 2 r + 1 doubled taps span r + 1 input pixels, plus the interpolation's neighbour.
 constexpr int kDoubledTaps = kMaxDoubledRadius + 3;
@@ -236,8 +236,22 @@ bool DogDetector::init(const DogConfig& config, int max_width_px, int max_height
     p += 2 * h * std::size_t(kTapRecord);
   }
   candidates_ = candidates;
+  // The doubling's taps of every layer for the largest size, built here
+  // (init) rather than on the first frame.
+  for (int i = 0; i < layers_ + 3; ++i)
+    if (taps_for(layer_doubled_sigma(i), max_w_, max_h_) == nullptr) return false;
   ready_ = true;
   return true;
+}
+
+// b_i (px of the doubled grid): t_i for the first exact_layers, then
+// doubled_sigma_px (header comment).
+double DogDetector::layer_doubled_sigma(int i) const {
+  const double input2 = 4.0 * config_.input_sigma * config_.input_sigma;
+  const double s = config_.base_sigma * std::pow(std::pow(2.0, 1.0 / layers_), i);
+  const double t = std::sqrt(std::max(s * s - input2, 0.0));
+  const double t0 = std::sqrt(std::max(config_.base_sigma * config_.base_sigma - input2, 0.0));
+  return i < config_.exact_layers ? t : std::min(config_.doubled_sigma_px, t0);
 }
 
 // Separable Gaussian of `sigma` cut at 4 sigma, reflect-101 borders: as
@@ -594,13 +608,12 @@ int DogDetector::detect(const GreyImageView& image, Span<DogKeypoint> out, int* 
   // exact_layers, b_i = doubled_sigma_px after them.
   const double k = std::pow(2.0, 1.0 / layers_);
   const double input2 = 4.0 * config_.input_sigma * config_.input_sigma;
-  const double t0 = std::sqrt(std::max(config_.base_sigma * config_.base_sigma - input2, 0.0));
   double previous_a = 0;
   int src = 0;  // native_[src] holds the input blurred by previous_a
   for (int i = 0; i < layers_ + 3; ++i) {
     const double s = config_.base_sigma * std::pow(k, i);
     const double t = std::sqrt(std::max(s * s - input2, 0.0));
-    const double b = i < config_.exact_layers ? t : std::min(config_.doubled_sigma_px, t0);
+    const double b = layer_doubled_sigma(i);
     const double a = 0.5 * std::sqrt(std::max(t * t - b * b, 0.0));
     if (a > previous_a + 1e-6) {
       const double step = std::sqrt(a * a - previous_a * previous_a);

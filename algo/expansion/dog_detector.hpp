@@ -18,24 +18,31 @@
 // What departs, and why: cv::SIFT blurs octave -1 on the doubled grid,
 // each layer from the one before: 4x the pixels and 2x the taps of the
 // same blur at the input's sampling, about 3/4 of its detection time.
-// Here each octave -1 layer is blurred in two parts. In px of the doubled
-// grid, cv::SIFT's layer i is G(t_i) * U(I), U the INTER_LINEAR doubling,
-// with t_i^2 = (1.6 x 2^(i/3))^2 - (2 x 0.5)^2 (t_0 = 1.249, t_5 = 4.98).
-// Ours is G(b) * U(G(a_i) * I): a_i in px of the input, blurred at the
-// input's sampling (incrementally, layer from layer), then doubled, then
-// a fixed b in px of the doubled grid on the doubled grid, with
-//   (2 a_i)^2 + b^2 = t_i^2,
-// so each layer's total variance is cv::SIFT's. Why b is needed at all:
-// the doubling of a blurred image is piecewise bilinear, and a bilinear
-// surface has its extrema on its nodes: with b = 0 every extremum would
-// sit on an input pixel, where cv::SIFT's (blurred after the doubling) sit
-// anywhere. The two differ only in the band the doubling aliases (above
-// the input's Nyquist/2 in the doubled grid's spectrum); b's Gaussian, on
-// top of the bilinear kernel, damps that band as cv::SIFT's does. Why b is
-// not larger: it is the part paid on 4x the pixels. b <= t_0 (layer 0
-// cannot take less than b). DogConfig::doubled_sigma_px says which b,
-// and why; tests/unit/algo/expansion/test_dog_detector.cpp measures the
-// agreement with cv::SIFT on rendered and real frames.
+// In px of the doubled grid, cv::SIFT's layer i is G(t_i) * U(I), U the
+// INTER_LINEAR doubling, with t_i^2 = (1.6 x 2^(i/3))^2 - (2 x 0.5)^2
+// (t_0 = 1.249, t_5 = 4.98). Here it is G(b_i) * U(G(a_i) * I):
+//   (2 a_i)^2 + b_i^2 = t_i^2,
+// a_i in px of the input, blurred at the input's sampling (incrementally,
+// layer from layer), b_i in px of the doubled grid, applied after the
+// doubling; each layer's total variance is cv::SIFT's. The doubling and
+// G(b_i) are one separable filter of the input (build_taps): output m
+// reads input m / 2 - 1/4, so the doubling's interpolated samples are
+// never formed and each output takes about half of b_i's taps, and no
+// layer is blurred from another on the doubled grid.
+// Why b_i cannot be 0: the doubling of a blurred image is piecewise
+// bilinear, and a bilinear surface has its extrema on its nodes: every
+// extremum would sit on an input pixel, where cv::SIFT's sit anywhere.
+// Why a_i is not large: a sampled Gaussian narrower than about 1 px
+// (a_i < 1) is not a Gaussian: at the input's Nyquist it passes about
+// twice a Gaussian's response (sigma 0.61 px: 0.31 against 0.16), which
+// is the band the DoG's smallest layers see; the split then finds 15 %
+// more keypoints than cv::SIFT at sigma 0.8-1 px. So the first
+// exact_layers take b_i = t_i (a_i = 0: G(t_i) * U(I) exactly, up to one
+// Gaussian cut at 4 t_i instead of a chain of cuts), the rest b_i =
+// doubled_sigma_px with a_i >= 0.99 px. The default blurs all six layers
+// so (DogConfig::exact_layers: why, and what fewer would give).
+// Octaves >= 0 are cv::SIFT's (their base every 2nd sample of octave -1's
+// layer 3, on cv::SIFT's grid).
 //
 // Pure and deterministic: all buffers are carved by the caller at init.
 #pragma once
@@ -53,17 +60,22 @@ struct DogConfig {
   double edge_threshold = 10.0;      // as cv::SIFT's: ratio of the principal curvatures
   double base_sigma = 1.6;           // Lowe's sigma of octave 0 (px of octave 0)
   double input_sigma = 0.5;          // the blur the camera is assumed to have (px of the input), Lowe's
-  // b (px of the doubled grid): the part of each octave -1 layer's blur
-  // applied after the doubling (header comment). Measured against
-  // cv::SIFT on the same images (test_dog_detector.cpp): the share of
-  // keypoints matched grows with b up to t_0; the cost of the doubled
-  // pass grows with b's kernel (4 b + 1 taps per side).
+  // b (px of the doubled grid): the part of octave -1's layers after
+  // exact_layers applied after the doubling (header comment); at most t_0
+  // = 1.249, the whole of layer 0's blur, and then a_i >= 0.99 px of the
+  // input for the layers after the first two.
   double doubled_sigma_px = 1.249;
   // The first layers of octave -1 blurred on the doubled grid whole (b_i
-  // = t_i, no blur at the input's sampling): the input's own sampling
-  // cannot carry their blur (a_i < 1 px), a sampled Gaussian that narrow
-  // passes twice a Gaussian's response at the input's Nyquist.
-  int exact_layers = 2;
+  // = t_i). Measured against cv::SIFT's keypoints (position within 0.5 px,
+  // size within 10 %; 40 development frames, both ways) and at the detect
+  // task (loom_sim budget-check, pi4, mean / max, cv::SIFT 62.96 / 68.70 M):
+  //   0: 96.7 / 81.3 % (the sampled Gaussians of a_i < 1 px)
+  //   2: 98.6 / 99.1 %, 43.3 / 49.0 M; the rendered frontal set's passing
+  //      flags 1.10 per 1000 against cv::SIFT's 0.32 (seeds 1-5)
+  //   6: 99.7 / 99.8 %, 48.9 / 54.8 M; passing flags 0.55 per 1000
+  // The default is 6: the frontal scores move with the last percent of
+  // keypoints (docs/size-expansion-detector.md, "The detector's scale space").
+  int exact_layers = 6;
 };
 
 struct DogKeypoint {
@@ -97,13 +109,13 @@ class DogDetector {
   struct Phases {
     int begin = 0, end = 0;
     int offset[2] = {}, count[2] = {};
-    float weight[2][12] = {};
+    float weight[2][24] = {};
   };
   void blur(const float* src, float* dst, int w, int h, double sigma);
   // The doubling and b's blur as tap records per output (build_taps) for
   // one b and one size. Octave -1 uses at most kMaxTapSets values of b:
   // one per exact layer and one for the rest.
-  static constexpr int kMaxTapSets = 3;
+  static constexpr int kMaxTapSets = 7;
   struct TapSet {
     double b = -1;  // -1: not built
     int w = 0, h = 0;
@@ -112,6 +124,7 @@ class DogDetector {
     Phases col_phases;
   };
   const TapSet* taps_for(double b, int w, int h);
+  double layer_doubled_sigma(int i) const;
   void upsample_blur(const TapSet& set, const float* src, float* dst, int w, int h);
   void build_taps(int n, double sigma, float* taps, Phases* phases) const;
   void find_extrema(int octave, int w, int h);

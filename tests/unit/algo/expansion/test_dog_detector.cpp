@@ -173,12 +173,13 @@ TEST_CASE("split-blur dog: the same keypoints as cv::SIFT's on rendered frontal 
               frames, agreement.cv_count, agreement.own_count, agreement.cv_share(), agreement.own_share(),
               agreement.angle_share());
   REQUIRE(frames >= 40);
-  // The floors are below the shares measured when the detector was made
-  // (docs/size-expansion-detector.md, "The detector's scale space"): room
-  // for float summation orders, not for another sampling.
-  CHECK(agreement.cv_share() >= 0.95);
-  CHECK(agreement.own_share() >= 0.95);
-  CHECK(agreement.angle_share() >= 0.95);
+  // Measured with the defaults (exact_layers 6): 0.997 both ways, angles
+  // 1.000; with exact_layers 2, 0.987 both ways. The floors leave room for
+  // float summation orders, not for another sampling
+  // (docs/size-expansion-detector.md, "The detector's scale space").
+  CHECK(agreement.cv_share() >= 0.99);
+  CHECK(agreement.own_share() >= 0.99);
+  CHECK(agreement.angle_share() >= 0.99);
 }
 
 TEST_CASE("split-blur dog: the same keypoints as cv::SIFT's on the real development frames (when present)") {
@@ -201,9 +202,11 @@ TEST_CASE("split-blur dog: the same keypoints as cv::SIFT's on the real developm
               "%.3f, matched ours with cv's angle within 5 deg %.3f\n",
               frames, agreement.cv_count, agreement.own_count, agreement.cv_share(), agreement.own_share(),
               agreement.angle_share());
-  CHECK(agreement.cv_share() >= 0.95);
-  CHECK(agreement.own_share() >= 0.95);
-  CHECK(agreement.angle_share() >= 0.95);
+  // Measured with the defaults: 0.998 of cv::SIFT's matched, 0.997 of
+  // ours, angles 0.999 (exact_layers 2: 0.985 and 0.987).
+  CHECK(agreement.cv_share() >= 0.99);
+  CHECK(agreement.own_share() >= 0.99);
+  CHECK(agreement.angle_share() >= 0.99);
 }
 
 TEST_CASE("split-blur dog: blobs are found at their centre, with a size proportional to their sigma, octave -1 included") {
