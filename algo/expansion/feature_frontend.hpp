@@ -50,11 +50,14 @@ struct FeatureConfig {
   // Who finds SIFT's keypoints when they get the grid descriptor (kOpenCv
   // descriptors, the paper, always come with OpenCV's detector).
   // kSplitBlur: dog_detector.hpp, cv::SIFT's detector on cv::SIFT's
-  // sampling (octave -1 on the doubled grid) with octave -1's later blurs
-  // done at the input's sampling: the same keypoints as cv::SIFT's to
-  // about 99 % (test_dog_detector.cpp) at a fraction of the blurs' cost
-  // (docs/size-expansion-detector.md, "The detector's scale space").
-  SiftDetector sift_detector = SiftDetector::kSplitBlur;
+  // sampling (octave -1 on the doubled grid), octave -1's blurs as one
+  // filter of the input each: 99.7 % of cv::SIFT's keypoints
+  // (test_dog_detector.cpp), the detect task 20 % cheaper. Not the
+  // default: on the rendered frontal set one approach of 30 is flagged
+  // early and one passing frame more is flagged (seeds 1-5), so not every
+  // figure holds (docs/size-expansion-detector.md, "The detector's scale
+  // space").
+  SiftDetector sift_detector = SiftDetector::kOpenCv;
   double sift_edge_threshold = 10.0;
   int sift_octave_layers = 3;          // Lowe's (and OpenCV's) 3 scales per octave
   int orb_fast_threshold = 12;

@@ -19,7 +19,7 @@ bool detector_config_from_args(const CliArgs& args, ExpansionDetectorConfig* con
 inline constexpr OptionSpec kDetectorOptions[] = {
     flag_option("--paper", "the paper's configuration"),
     text_option("--feature", "sift, orb, brisk or akaze"),
-    text_option("--sift-detector", "split (cv::SIFT's detector, octave -1's blurs split; the default) or opencv (cv::SIFT::detect)"),
+    text_option("--sift-detector", "split (cv::SIFT's detector, octave -1's blurs as one filter of the input each) or opencv (cv::SIFT::detect, the default)"),
     int_option("--interval-frames", 1, 1000, "frames", "frames between the compared images"),
     // One way to choose the interval: with --interval-s the frame count is not used.
     conflicting(real_option("--interval-s", 0.001, 60, "s", "time between the compared images"), "--interval-frames"),
