@@ -14,20 +14,26 @@ struct Feature {
 };
 
 // Every x86 feature OpenCV 4.6 dispatches on above its SSE2 baseline
-// (cv::getBuildInformation(), "Dispatched code generation").
+// (cv::getBuildInformation(), "Dispatched code generation"). x86 only:
+// elsewhere some ids name the board's own features (CV_CPU_FP16 is also
+// ARM's half floats), and counting there counts the board's own kernels.
+#if defined(__x86_64__) || defined(__i386__)
 constexpr Feature kAboveBaseline[] = {
     {CV_CPU_SSE3, "SSE3", true},     {CV_CPU_SSSE3, "SSSE3", true},   {CV_CPU_SSE4_1, "SSE4.1", true},
     {CV_CPU_SSE4_2, "SSE4.2", true}, {CV_CPU_POPCNT, "POPCNT", true}, {CV_CPU_FP16, "FP16", true},
     {CV_CPU_AVX, "AVX", true},       {CV_CPU_FMA3, "FMA3", true},     {CV_CPU_AVX2, "AVX2", true},
     {CV_CPU_AVX_512F, "AVX512F", false},
 };
+#else
+constexpr Feature kAboveBaseline[] = {{CV_CPU_NONE, "", false}};  // nothing to pin
+#endif
 
 }  // namespace
 
 std::string opencv_dispatch_features_above_baseline() {
   std::string list;
   for (const Feature& f : kAboveBaseline) {
-    if (!f.disable || !cv::checkHardwareSupport(f.id)) continue;
+    if (f.id == CV_CPU_NONE || !f.disable || !cv::checkHardwareSupport(f.id)) continue;
     if (!list.empty()) list += ",";
     list += f.name;
   }
@@ -37,7 +43,7 @@ std::string opencv_dispatch_features_above_baseline() {
 bool opencv_dispatch_at_baseline(std::string* on) {
   on->clear();
   for (const Feature& f : kAboveBaseline) {
-    if (!cv::checkHardwareSupport(f.id)) continue;
+    if (f.id == CV_CPU_NONE || !cv::checkHardwareSupport(f.id)) continue;
     if (!on->empty()) *on += ",";
     *on += f.name;
   }

@@ -27,6 +27,7 @@ std::string opencv_dispatch_features_above_baseline();
 
 // True when this process's OpenCV uses none of the features above SSE2;
 // otherwise false with the ones it does use, comma-separated, in `on`.
+// Off x86 both are empty / true: there the counts are the board ISA's own.
 bool opencv_dispatch_at_baseline(std::string* on);
 
 }  // namespace loom::host
