@@ -149,14 +149,15 @@ void add_frame(const Pgm& frame, Agreement* agreement) {
 }  // namespace
 
 TEST_CASE("split-blur dog: the same keypoints as cv::SIFT's on rendered frontal clips") {
-  // Two clips of each moving kind (procedural textures, no ../shared), every 6th frame.
+  // One clip of each moving kind (procedural textures, no ../shared), every
+  // 6th frame: about 60 frames (rendering the clips is most of the time).
   loom::test::TempFolder tmp;
   REQUIRE(tmp.ok());
   host::FrontalSetConfig config;
   Agreement agreement;
   int frames = 0;
   for (host::FrontalClipKind kind : {host::FrontalClipKind::kApproach, host::FrontalClipKind::kPassing})
-    for (int index = 0; index < 2; ++index) {
+    for (int index = 0; index < 1; ++index) {
       const host::FrontalClip clip = host::draw_frontal_clip(kind, index, 3, config);
       const std::string dir = tmp.file("clip_" + std::to_string(int(kind)) + "_" + std::to_string(index));
       std::string error;
