@@ -5,7 +5,6 @@
 // are deterministic, and noise, light gain and motion blur do what their
 // parameters say. Timings are printed, never asserted.
 #include <sys/stat.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -484,44 +483,4 @@ TEST_CASE("world renderer: render refuses an image of the wrong size or before i
   std::string error;
   CHECK_FALSE(renderer.init(bad, kWidth_px, kHeight_px, kDefaultDiagonalFov_deg, &error));
   CHECK_FALSE(error.empty());
-}
-
-namespace {
-
-// Mean thread CPU milliseconds per render() of `frames` frames flown
-// straight along +x at 2 m/s from x = 0 at 1.5 m height (a benchmark, not a
-// test: timings are printed, never asserted). Negative when init fails.
-double benchmark_world_render_ms(const World& world, int width_px, int height_px, int frames) {
-  WorldRenderer renderer;
-  std::string error;
-  if (frames < 1 || !renderer.init(world, width_px, height_px, kDefaultDiagonalFov_deg, &error)) return -1.0;
-  Image image(width_px, height_px);
-  // Thread CPU time, not wall time: the machine is shared, and the
-  // campaign budget is CPU time on its cores.
-  const auto cpu_ms = [] {
-    timespec now{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-    return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
-  };
-  const double start_ms = cpu_ms();
-  for (int i = 0; i < frames; ++i) {
-    const double t_s = i / 30.0;
-    renderer.render(t_s, level_pose_at(2.0 * t_s, 0.0, 1.5), static_cast<std::uint64_t>(i), image.view);
-  }
-  return (cpu_ms() - start_ms) / frames;
-}
-
-}  // namespace
-
-TEST_CASE("world renderer: timing of ten obstacles (printed, not asserted)") {
-  const std::string dir = std::string(LOOM_DATA_DIR) + "/textures";
-  const std::string textures = is_directory(dir) ? dir : std::string();
-  for (EnvironmentKind kind : {EnvironmentKind::kIndoor, EnvironmentKind::kOutdoor}) {
-    const World world = ten_obstacles(kind, textures);
-    const double small_ms = benchmark_world_render_ms(world, 320, 240, 60);
-    const double large_ms = benchmark_world_render_ms(world, 640, 480, 30);
-    MESSAGE(std::string(to_string(kind)) << ": 320x240 " << small_ms << " ms/frame, 640x480 " << large_ms << " ms/frame");
-    CHECK(small_ms > 0.0);
-    CHECK(large_ms > 0.0);
-  }
 }
