@@ -123,9 +123,7 @@ bool FeatureFrontend::describe_grid(const GreyImageView& roi, std::size_t capaci
     if (std::size_t(found) > capacity) out->truncated = true;
     for (int i = 0; i < n; ++i) {
       const DogKeypoint& k = dog_kept_[std::size_t(i)];
-      out->keypoint_storage[std::size_t(i)] = Keypoint{k.x_px, k.y_px, k.size_px, k.response};
-      grid_descriptor(pyramid_, GridKeypoint{k.x_px, k.y_px, k.size_px, k.angle_deg},
-                      out->descriptor_storage.data() + std::size_t(i) * std::size_t(descriptor_bytes_));
+      write_grid_keypoint(i, GridKeypoint{k.x_px, k.y_px, k.size_px, k.angle_deg}, k.response, out);
     }
     out->count = n;
     return true;
@@ -143,12 +141,15 @@ bool FeatureFrontend::describe_grid(const GreyImageView& roi, std::size_t capaci
   const int n = static_cast<int>(std::min(keypoints_.size(), capacity));
   for (int i = 0; i < n; ++i) {
     const cv::KeyPoint& k = keypoints_[std::size_t(i)];
-    out->keypoint_storage[std::size_t(i)] = Keypoint{k.pt.x, k.pt.y, k.size, k.response};
-    grid_descriptor(pyramid_, GridKeypoint{k.pt.x, k.pt.y, k.size, k.angle},
-                    out->descriptor_storage.data() + std::size_t(i) * std::size_t(descriptor_bytes_));
+    write_grid_keypoint(i, GridKeypoint{k.pt.x, k.pt.y, k.size, k.angle}, k.response, out);
   }
   out->count = n;
   return true;
+}
+
+void FeatureFrontend::write_grid_keypoint(int i, const GridKeypoint& k, float response, FeatureFrame* out) const {
+  out->keypoint_storage[std::size_t(i)] = Keypoint{k.x_px, k.y_px, k.size_px, response};
+  grid_descriptor(pyramid_, k, out->descriptor_storage.data() + std::size_t(i) * std::size_t(descriptor_bytes_));
 }
 
 }  // namespace loom

@@ -100,6 +100,8 @@ class FeatureFrontend {
 
  private:
   bool describe_grid(const GreyImageView& roi, std::size_t capacity, FeatureFrame* out, ForeignCallObserver* observer);
+  // Keypoint i of `out` and its grid descriptor on this frame's pyramid.
+  void write_grid_keypoint(int i, const GridKeypoint& k, float response, FeatureFrame* out) const;
 
   FeatureConfig config_;
   cv::Ptr<cv::Feature2D> detector_;

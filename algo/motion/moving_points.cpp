@@ -89,19 +89,23 @@ void MovingPoints::measure(ChangedRegions* regions, const FrameRing& ring, const
   // on the few and the pruning keeps what it would after checking every
   // track. The epipolar counters count the forward tracks here (before the
   // check; they are diagnostics, the kept points do not depend on them).
+  // The check does not move L_t, so each point's outcome is judged once.
   const float t = threshold_px2(fit_rms_px);
   int needed = 0;
   for (int i = 0; i < n; ++i) {
     if (ok_[i] == 0) continue;
-    const PruneOutcome o = judge(g_t, from[std::size_t(i)], to_[i], i, two, t, ego);
-    d->epipolar_static += o.counts_static ? 1 : 0;
-    d->epipolar_moving += o.counts_moving ? 1 : 0;
-    ok_[i] = static_cast<std::uint8_t>(o.keep);
+    outcome_[i] = judge(g_t, from[std::size_t(i)], to_[i], i, two, t, ego);
+    d->epipolar_static += outcome_[i].counts_static ? 1 : 0;
+    d->epipolar_moving += outcome_[i].counts_moving ? 1 : 0;
+    ok_[i] = static_cast<std::uint8_t>(outcome_[i].keep);
     needed += ok_[i];
   }
   d->candidates_checked = needed;
   by_window(from, ring.pyramid(1), ring.pyramid(0), lk, to_, ok_, guess, Pass::kCheck);
-  prune(g_t, from.data(), to_, ok_, n, two, fit_rms_px, d, ego, /*count_epipolar=*/false);
+  kept_.clear();
+  for (int i = 0; i < n; ++i)
+    if (ok_[i] != 0 && !kept_.push_back(outcome_[i].point)) break;
+  d->moving_points = static_cast<int>(kept_.size());
 }
 
 float MovingPoints::threshold_px2(double fit_rms_px) const {
@@ -144,15 +148,14 @@ MovingPoints::PruneOutcome MovingPoints::judge(const Homography& g_t, const Poin
 // backward track exists (MotionDetectorConfig::two_interval_difference).
 // The kept residual is the mean per interval.
 void MovingPoints::prune(const Homography& g_t, const Point2f* from, const Point2f* to, const std::uint8_t* ok, int n,
-                         bool two_interval, double fit_rms_px, MotionDiagnostics* d, const EgoRules* ego,
-                         bool count_epipolar) {
+                         bool two_interval, double fit_rms_px, MotionDiagnostics* d, const EgoRules* ego) {
   kept_.clear();
   const float t = threshold_px2(fit_rms_px);
   for (int i = 0; i < n; ++i) {
     if (ok != nullptr && ok[i] == 0) continue;
     const PruneOutcome o = judge(g_t, from[i], to[i], i, two_interval, t, ego);
-    if (count_epipolar && o.counts_static) ++d->epipolar_static;
-    if (count_epipolar && o.counts_moving) ++d->epipolar_moving;
+    if (o.counts_static) ++d->epipolar_static;
+    if (o.counts_moving) ++d->epipolar_moving;
     if (!o.keep) continue;
     if (!kept_.push_back(o.point)) break;
   }

@@ -73,11 +73,8 @@ class MovingPoints {
   // b.iii alone on n correspondences from[i] -> to[i] (ok: nullable, the
   // ones to test); two_interval reads the backward tracks of the last
   // measure(). fit_rms_px: the background fit's, for difference_noise_sigmas.
-  // count_epipolar: whether it adds to the epipolar counters of `d`
-  // (measure() counts them itself, over the forward tracks).
   void prune(const Homography& g_t, const Point2f* from, const Point2f* to, const std::uint8_t* ok, int n,
-             bool two_interval, double fit_rms_px, MotionDiagnostics* d, const EgoRules* ego = nullptr,
-             bool count_epipolar = true);
+             bool two_interval, double fit_rms_px, MotionDiagnostics* d, const EgoRules* ego = nullptr);
 
   const KeptPoints& kept() const { return kept_; }
 
@@ -119,6 +116,7 @@ class MovingPoints {
   Point2f class_from_[kPoints] = {}, class_to_[kPoints] = {}, class_guess_[kPoints] = {};
   std::uint8_t class_ok_[kPoints] = {};
   int class_index_[kPoints] = {};
+  PruneOutcome outcome_[kPoints] = {};  // measure()'s outcome of each forward track
   KeptPoints kept_;
 };
 

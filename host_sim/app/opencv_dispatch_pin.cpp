@@ -3,6 +3,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <array>
+
 namespace loom::host {
 
 namespace {
@@ -18,14 +20,15 @@ struct Feature {
 // elsewhere some ids name the board's own features (CV_CPU_FP16 is also
 // ARM's half floats), and counting there counts the board's own kernels.
 #if defined(__x86_64__) || defined(__i386__)
-constexpr Feature kAboveBaseline[] = {
-    {CV_CPU_SSE3, "SSE3", true},     {CV_CPU_SSSE3, "SSSE3", true},   {CV_CPU_SSE4_1, "SSE4.1", true},
-    {CV_CPU_SSE4_2, "SSE4.2", true}, {CV_CPU_POPCNT, "POPCNT", true}, {CV_CPU_FP16, "FP16", true},
-    {CV_CPU_AVX, "AVX", true},       {CV_CPU_FMA3, "FMA3", true},     {CV_CPU_AVX2, "AVX2", true},
-    {CV_CPU_AVX_512F, "AVX512F", false},
+constexpr std::array kAboveBaseline{
+    Feature{CV_CPU_SSE3, "SSE3", true},     Feature{CV_CPU_SSSE3, "SSSE3", true},
+    Feature{CV_CPU_SSE4_1, "SSE4.1", true}, Feature{CV_CPU_SSE4_2, "SSE4.2", true},
+    Feature{CV_CPU_POPCNT, "POPCNT", true}, Feature{CV_CPU_FP16, "FP16", true},
+    Feature{CV_CPU_AVX, "AVX", true},       Feature{CV_CPU_FMA3, "FMA3", true},
+    Feature{CV_CPU_AVX2, "AVX2", true},     Feature{CV_CPU_AVX_512F, "AVX512F", false},
 };
 #else
-constexpr Feature kAboveBaseline[] = {{CV_CPU_NONE, "", false}};  // nothing to pin
+constexpr std::array<Feature, 0> kAboveBaseline{};  // nothing to pin
 #endif
 
 }  // namespace
@@ -33,7 +36,7 @@ constexpr Feature kAboveBaseline[] = {{CV_CPU_NONE, "", false}};  // nothing to 
 std::string opencv_dispatch_features_above_baseline() {
   std::string list;
   for (const Feature& f : kAboveBaseline) {
-    if (f.id == CV_CPU_NONE || !f.disable || !cv::checkHardwareSupport(f.id)) continue;
+    if (!f.disable || !cv::checkHardwareSupport(f.id)) continue;
     if (!list.empty()) list += ",";
     list += f.name;
   }
@@ -43,7 +46,7 @@ std::string opencv_dispatch_features_above_baseline() {
 bool opencv_dispatch_at_baseline(std::string* on) {
   on->clear();
   for (const Feature& f : kAboveBaseline) {
-    if (f.id == CV_CPU_NONE || !cv::checkHardwareSupport(f.id)) continue;
+    if (!cv::checkHardwareSupport(f.id)) continue;
     if (!on->empty()) *on += ",";
     *on += f.name;
   }
